@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled only because Debian's PCL config pulls in VTK, whose VTK::mpi target needs MPI::MPI_C.
+project(swicp VERSION 0.1.0 DESCRIPTION "Semantic-weighted ICP LiDAR odometry" LANGUAGES C CXX)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(SwicpOptions)
+
+option(SWICP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SWICP_BUILD_BENCHMARKS "Build the Google Benchmark harness" ON)
+
+find_package(MPI COMPONENTS C QUIET)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters features registration)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Threads REQUIRED)
+
+# Where built-in plugins land, so that the build tree works without installing.
+set(SWICP_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/plugins")
+set(SWICP_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/swicp/plugins")
+set(SWICP_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_DATADIR}/swicp/configs")
+
+add_subdirectory(modules)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+if(SWICP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+if(SWICP_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ skipped")
+  endif()
+endif()

@@ -1,0 +1,8 @@
+# Every sub-folder with a CMakeLists.txt is one component; adding one needs no edit here.
+file(GLOB children LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
+list(SORT children)
+foreach(child IN LISTS children)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt")
+    add_subdirectory(${child})
+  endif()
+endforeach()

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Shared set-up for demo.sh and test.sh: make sure the Debian packages are there, configure, build.
+# Sourced, not run. Honours SWICP_PRESET (default: release) and SWICP_JOBS (default: nproc).
+set -euo pipefail
+
+SWICP_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+SWICP_PRESET="${SWICP_PRESET:-release}"
+SWICP_BUILD_DIR="${SWICP_ROOT}/build/${SWICP_PRESET}"
+SWICP_JOBS="${SWICP_JOBS:-$(nproc)}"
+
+# Package -> a file it installs, so the check needs no apt database queries.
+SWICP_PACKAGES=(
+  "cmake:/usr/bin/cmake" "g++:/usr/bin/g++" "make:/usr/bin/make" "pkg-config:/usr/bin/pkg-config"
+  "libpcl-dev:/usr/include/pcl-1.13/pcl/point_types.h" "libeigen3-dev:/usr/include/eigen3/Eigen/Core"
+  "libflann-dev:/usr/include/flann/flann.hpp" "libboost-program-options-dev:/usr/include/boost/program_options.hpp"
+  "libgtest-dev:/usr/include/gtest/gtest.h" "libgmock-dev:/usr/include/gmock/gmock.h"
+  "libbenchmark-dev:/usr/include/benchmark/benchmark.h" "ccache:/usr/bin/ccache"
+)
+
+swicp_missing_packages() {
+  local entry missing=()
+  for entry in "${SWICP_PACKAGES[@]}"; do
+    [ -e "${entry#*:}" ] || missing+=("${entry%%:*}")
+  done
+  echo "${missing[@]:-}"
+}
+
+swicp_install_packages() {
+  local missing
+  missing="$(swicp_missing_packages)"
+  [ -z "${missing// /}" ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "swicp: missing packages. Run as root:" >&2
+    echo "  apt-get update && apt-get install -y --no-install-recommends ${missing}" >&2
+    exit 1
+  fi
+  echo "swicp: installing ${missing}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  # shellcheck disable=SC2086
+  apt-get install -y -qq --no-install-recommends ${missing} >/dev/null
+}
+
+swicp_configure_and_build() {
+  cmake --preset "${SWICP_PRESET}" -S "${SWICP_ROOT}" >/dev/null
+  cmake --build "${SWICP_BUILD_DIR}" -j "${SWICP_JOBS}"
+}

@@ -2,7 +2,7 @@
  *
  * This header depends only on the C/C++ standard library so that a plugin can be built without PCL,
  * Eigen or any swicp library. Everything that crosses the shared-library boundary is a plain C type;
- * no C++ object, exception or allocator crosses it. See docs/plugin-authoring.md.
+ * no C++ object, exception or allocator crosses it. See docs/plugin-abi.md.
  *
  * A plugin exports exactly one symbol, SWICP_WEIGHT_PLUGIN_SYMBOL, a C function returning a pointer to
  * a static descriptor. The host checks abi_version and struct_size before calling anything else.
@@ -30,7 +30,10 @@ extern "C" {
  *  - squared_distance: |T p - q|^2, square metres
  *  - *_label: raw semantic id (low 16 bits of the dataset's label word); *_probability in [0,1]
  *  - target_observations: frames in which the map point was observed (stability)
- * Arrays are owned by the host and valid only during the compute call. */
+ *  - target_planarity: map point's planarity in [0,1] (MapPoint::planarity); MAY BE NULL
+ * Every other array is non-NULL whenever count > 0. Arrays are owned by the host and valid only during
+ * the compute call; a plugin must not keep pointers into them. Fields are only ever appended: a plugin
+ * that reads a field added later checks `struct_size > offsetof(swicp_weight_batch, field)` first. */
 typedef struct swicp_weight_batch {
   uint32_t struct_size; /* sizeof(swicp_weight_batch) as the host compiled it */
   uint32_t iteration;   /* 0-based ICP iteration within the frame */
@@ -46,6 +49,7 @@ typedef struct swicp_weight_batch {
   const float* residual;
   const float* squared_distance;
   const uint32_t* target_observations;
+  const float* target_planarity; /* optional (NULL when the host has none) */
 } swicp_weight_batch;
 
 /* One class of the dataset ontology the host runs with, so plugins resolve names to ids. */
@@ -80,6 +84,16 @@ typedef struct swicp_param_doc {
 } swicp_param_doc;
 
 typedef struct swicp_weight_policy swicp_weight_policy; /* opaque, owned by the plugin */
+
+/* Hosts pass error buffers of at least this many bytes; longer messages are truncated. */
+#define SWICP_WEIGHT_ERROR_SIZE 512u
+
+/* Marks the one exported symbol when the plugin is built with hidden visibility. */
+#if defined(_WIN32)
+#define SWICP_WEIGHT_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define SWICP_WEIGHT_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
 
 /* Return codes */
 #define SWICP_OK 0

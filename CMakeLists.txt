@@ -39,3 +39,18 @@ if(SWICP_BUILD_BENCHMARKS)
     message(STATUS "Google Benchmark not found: bench/ skipped")
   endif()
 endif()
+
+# --- Installation and the CMake package (find_package(swicp)) -------------------------------------
+include(CMakePackageConfigHelpers)
+set(SWICP_INSTALL_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/swicp")
+install(EXPORT swicpTargets NAMESPACE swicp:: DESTINATION "${SWICP_INSTALL_CMAKE_DIR}")
+configure_package_config_file(cmake/swicpConfig.cmake.in "${PROJECT_BINARY_DIR}/swicpConfig.cmake"
+                              INSTALL_DESTINATION "${SWICP_INSTALL_CMAKE_DIR}"
+                              PATH_VARS SWICP_INSTALL_PLUGIN_DIR SWICP_INSTALL_CONFIG_DIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/swicpConfigVersion.cmake" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/swicpConfig.cmake" "${PROJECT_BINARY_DIR}/swicpConfigVersion.cmake"
+        DESTINATION "${SWICP_INSTALL_CMAKE_DIR}")
+if(EXISTS "${PROJECT_SOURCE_DIR}/cmake/SwicpPlugin.cmake")
+  install(FILES cmake/SwicpPlugin.cmake DESTINATION "${SWICP_INSTALL_CMAKE_DIR}")
+endif()
+install(DIRECTORY configs/ DESTINATION "${SWICP_INSTALL_CONFIG_DIR}")

@@ -21,6 +21,8 @@ extern "C" {
  * so an old plugin is reported as "ABI mismatch" instead of being called with the wrong layout. */
 #define SWICP_WEIGHT_ABI_VERSION 1u
 #define SWICP_WEIGHT_PLUGIN_SYMBOL "swicp_weight_plugin_v1"
+/* The same name as a C identifier, for plugins that define the entry point themselves. */
+#define SWICP_WEIGHT_PLUGIN_ENTRY_NAME swicp_weight_plugin_v1
 
 /* One ICP iteration's correspondences, structure of arrays, all arrays of length `count`
  * (xyz arrays of length 3*count, interleaved x,y,z). Frames and units:

@@ -52,6 +52,13 @@ void writeProbabilities(const std::filesystem::path& path, const std::vector<flo
 /// Throws if a value is non-finite.
 void writePointTimes(const std::filesystem::path& path, const std::vector<float>& times);
 
+/// Reads a PCD file (any PCL encoding). x, y, z are required; intensity, label, probability and time
+/// are used when present (any numeric PCD type), else 0 / 0 / 1 / 0. Non-finite points are dropped and
+/// counted; a probability outside [0, 1] or a label that is negative or above 2^32-1 is an error naming the point.
+Scan readPcdScan(const std::filesystem::path& path, ReadStats* stats = nullptr);
+/// Writes a binary PCD with all ScanPoint fields (x y z intensity label probability time).
+void writePcdScan(const std::filesystem::path& path, const Scan& scan);
+
 /// The label words of a scan's points (point.label), for writeLabels.
 std::vector<std::uint32_t> labelsOf(const Scan& scan);
 std::vector<float> probabilitiesOf(const Scan& scan);

@@ -1,0 +1,81 @@
+// lambda (paper): one weight per semantic class, by name. Resolution for a class: its `class.<name>`
+// key if given, else its category's `category.<name>` key, else `default`. Ids outside the ontology
+// take the void category's weight. By default the scan point's label decides (lambda(label_scan)).
+#include <array>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swicp/weighting/plugin_helpers.hpp"
+
+namespace {
+
+using swicp::plugin::LabelEntry;
+using swicp::plugin::ParameterError;
+
+class ClassWeight {
+ public:
+  static constexpr std::array<swicp_param_doc, 4> kParams = {{
+      {"default", "1", "[0, 1000]", "weight of classes whose class and category are not listed"},
+      {"label", "scan", "scan|map", "whose label selects the weight: the scan point's (paper) or the map point's"},
+      {"class.<name>", "", "[0, 1000]", "weight of one class, e.g. class.car = 0.2 (names from the ontology)"},
+      {"category.<name>", "", "[0, 1000]",
+       "weight of every class of a category not listed by class (structure, road, ground, vegetation, vehicle, "
+       "dynamic, void)"},
+  }};
+
+  static std::unique_ptr<ClassWeight> create(const swicp::plugin::CreateContext& context) {
+    const auto& p = context.params;
+    const auto& ontology = context.ontology;
+    if (ontology.labels().empty()) throw ParameterError(p.where() + "the host passed no label ontology");
+    const double fallback = p.real("default");
+    std::array<std::optional<double>, 7> by_category;
+    for (const auto& [name, value] : p.family("category.")) {
+      ontology.requireCategory(name, p.where());
+      by_category[categoryIndex(name)] = number(value);
+    }
+    std::vector<std::optional<double>> by_class(static_cast<std::size_t>(ontology.maxId()) + 1);
+    for (const auto& [name, value] : p.family("class.")) by_class[ontology.requireClass(name, p.where()).id] = number(value);
+
+    const auto categoryWeight = [&](const std::string& category) {
+      return by_category[categoryIndex(category)].value_or(fallback);
+    };
+    auto policy = std::make_unique<ClassWeight>();
+    policy->use_map_label_ = p.text("label") == "map";
+    policy->unknown_weight_ = static_cast<float>(categoryWeight("void"));
+    policy->table_ = ontology.tableById<float>(policy->unknown_weight_, [&](const LabelEntry& label) {
+      return static_cast<float>(by_class[label.id].value_or(categoryWeight(label.category)));
+    });
+    return policy;
+  }
+
+  void compute(const swicp_weight_batch& batch, float* weights) const {
+    const std::uint32_t* labels = use_map_label_ ? batch.target_label : batch.source_label;
+    for (std::size_t i = 0; i < batch.count; ++i) weights[i] = swicp::plugin::lookup(table_, labels[i], unknown_weight_);
+  }
+
+ private:
+  static std::size_t categoryIndex(const std::string& name) {
+    const auto& names = swicp::plugin::standardCategories();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == name) return i;
+    }
+    return names.size() - 1;  // "void": requireCategory has already rejected unknown names
+  }
+  // The range check already guarantees a finite number in [0, 1000].
+  static double number(const std::string& text) {
+    double value = 0;
+    swicp::plugin::detail::parseNumber(text, value);
+    return value;
+  }
+
+  bool use_map_label_ = false;
+  float unknown_weight_ = 1.0F;
+  std::vector<float> table_;
+};
+
+}  // namespace
+
+SWICP_WEIGHT_PLUGIN(ClassWeight, "class_weight", "1.0.0")

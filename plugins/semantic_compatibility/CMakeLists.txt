@@ -1,0 +1,2 @@
+include(SwicpPlugin)
+swicp_add_weight_plugin(semantic_compatibility SOURCES semantic_compatibility.cpp)

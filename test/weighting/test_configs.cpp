@@ -1,0 +1,97 @@
+// Every shipped weighting config loads, produces finite non-negative weights, and orders classes the
+// way its comment says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swicp/weighting/weight_pipeline.hpp"
+#include "test_batch.hpp"
+
+namespace swicp::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> shippedConfigs() {
+  std::vector<fs::path> files;
+  for (const char* dataset : {"semantickitti", "rellis3d"}) {
+    for (const auto& entry : fs::directory_iterator(fs::path(SWICP_SOURCE_DIR) / "configs" / dataset)) {
+      if (entry.path().extension() == ".ini") files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string ontologyOf(const IniDocument& config) { return config.get("dataset", "ontology").value_or(""); }
+
+/// Weight of a perfectly matched, stable correspondence (p = 1, r = 0) of one class on both sides.
+float weightOf(WeightPipeline& pipeline, std::uint32_t label) {
+  BatchData batch;
+  for (int i = 0; i < 9; ++i) batch.add(Correspondence{40, 1.0F, 40, 1.0F, 0.01F * static_cast<float>(i % 3), 20});
+  batch.add(Correspondence{label, 1.0F, label, 1.0F, 0.0F, 20});
+  std::vector<float> w(batch.size());
+  std::string error;
+  EXPECT_TRUE(pipeline.compute(batch.view(), w.data(), error)) << error;
+  return w.back();
+}
+
+TEST(ShippedConfigs, AllLoadAndGiveFiniteNonNegativeWeights) {
+  const auto files = shippedConfigs();
+  ASSERT_EQ(files.size(), 12U) << "expected 6 configs per dataset";
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const IniDocument config = IniDocument::load(file);
+    const std::string ontology = ontologyOf(config);
+    ASSERT_FALSE(ontology.empty()) << "config must set [dataset] ontology";
+    auto pipeline = WeightPipeline::fromConfig(config, labels(ontology));
+    EXPECT_GE(pipeline.stageCount(), 3U);
+    BatchData batch;
+    for (const auto& info : labels(ontology).classes()) {
+      batch.add(Correspondence{info.id, 0.7F, info.id, 0.9F, 0.03F, 1});
+      batch.add(Correspondence{info.id, 0.2F, 40, 0.5F, -2.0F, 9});
+    }
+    std::vector<float> w(batch.size());
+    std::string error;
+    ASSERT_TRUE(pipeline.compute(batch.view(), w.data(), error)) << error;
+    for (const float value : w) EXPECT_TRUE(std::isfinite(value) && value >= 0.0F) << value;
+    EXPECT_EQ(pipeline.lastSanitizedCount(), 0U);
+  }
+}
+
+TEST(ShippedConfigs, PresetsRankStructureAboveVehiclesAboveDynamic) {
+  struct Ids {
+    const char* ontology;
+    std::uint32_t structure, vehicle, dynamic;
+  };
+  for (const Ids ids : {Ids{"semantickitti", 50, 10, 252}, Ids{"rellis3d", 12, 8, 17}}) {
+    for (const char* preset : {"preset_a", "preset_b", "preset_c", "default"}) {
+      const fs::path file = fs::path(SWICP_SOURCE_DIR) / "configs" / ids.ontology / (std::string(preset) + ".ini");
+      SCOPED_TRACE(file.string());
+      auto pipeline = WeightPipeline::fromConfig(IniDocument::load(file), labels(ids.ontology));
+      const float structure = weightOf(pipeline, ids.structure);
+      const float vehicle = weightOf(pipeline, ids.vehicle);
+      const float dynamic = weightOf(pipeline, ids.dynamic);
+      EXPECT_GT(structure, vehicle);
+      EXPECT_GT(vehicle, dynamic);
+      EXPECT_GT(dynamic, 0.0F) << "presets down-weight, they never remove";
+    }
+  }
+}
+
+TEST(ShippedConfigs, UniformIsClassBlindAndHardFilterRemovesMovingClasses) {
+  auto uniform = WeightPipeline::fromConfig(
+      IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/semantickitti/uniform.ini"), labels("semantickitti"));
+  EXPECT_FLOAT_EQ(weightOf(uniform, 50), weightOf(uniform, 252));
+  auto hard = WeightPipeline::fromConfig(
+      IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/semantickitti/hard_filter.ini"), labels("semantickitti"));
+  EXPECT_GT(weightOf(hard, 10), 0.0F);   // parked car kept
+  EXPECT_EQ(weightOf(hard, 252), 0.0F);  // moving car removed
+  auto hard_offroad = WeightPipeline::fromConfig(
+      IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/rellis3d/hard_filter.ini"), labels("rellis3d"));
+  EXPECT_EQ(weightOf(hard_offroad, 17), 0.0F);  // person
+  EXPECT_GT(weightOf(hard_offroad, 4), 0.0F);   // tree
+}
+
+}  // namespace
+}  // namespace swicp::test

@@ -1,0 +1,157 @@
+#pragma once
+// The world-frame local map that scans are registered against.
+//
+// Points live in one contiguous pcl::PointCloud<MapPoint> (so PCL code can use points() directly)
+// and are indexed by a hash of integer voxel coordinates. Nearest-neighbour queries search the
+// voxels around the query (KISS-ICP style) and need no index rebuild when the map changes; the
+// numbers behind that choice are in docs/performance.md ("VoxelMap"). A PCL KD-tree over the same
+// points is available on demand for PCL components that insist on one.
+//
+// Thread safety: every const member may be called from many threads at once, as long as no thread
+// mutates the map (insert, removeFarFrom, clear) at the same time.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+
+#include "swicp/core/point_types.hpp"
+#include "swicp/map/label_evidence.hpp"
+#include "swicp/map/voxel_key.hpp"
+#include "swicp/map/voxel_map_config.hpp"
+
+
+namespace swicp::map {
+
+/// What one insert() did.
+struct InsertStats {
+  std::size_t added = 0;               // new map points
+  std::size_t reobserved = 0;          // map points whose observation count went up
+  std::size_t rejected_spacing = 0;    // scan points within min_spacing of a map point
+  std::size_t rejected_full = 0;       // scan points whose voxel was full
+  std::size_t rejected_invalid = 0;    // non-finite scan points
+  std::size_t normals_recomputed = 0;  // points whose normal was re-estimated
+};
+
+class VoxelMap {
+ public:
+  using Cloud = pcl::PointCloud<MapPoint>;
+  using KdTree = pcl::KdTreeFLANN<MapPoint>;
+
+  /// Throws swicp::Error when the config is invalid.
+  explicit VoxelMap(const VoxelMapConfig& config = {});
+  ~VoxelMap();
+  VoxelMap(const VoxelMap&) = delete;
+  VoxelMap& operator=(const VoxelMap&) = delete;
+
+  [[nodiscard]] const VoxelMapConfig& config() const { return config_; }
+
+  /// Fuses world-frame points observed in `frame`: a point within min_spacing of a map point, or
+  /// landing in a full voxel, is not added. Each map point within reobservation_radius of a scan point
+  /// nearest to it gains one observation per frame (and one label vote, see label_evidence.hpp);
+  /// last_seen becomes `frame`. Normals are then re-estimated only for points whose k-neighbourhood
+  /// changed. Points are processed in the given order, so equal input gives an equal map.
+  InsertStats insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame);
+
+  /// Drops every point farther than config().max_radius from `center` (one batched pass; returns how
+  /// many). Neighbours of removed points get their normals re-estimated.
+  std::size_t removeFarFrom(const Eigen::Vector3d& center);
+
+  void clear();
+
+  [[nodiscard]] std::size_t size() const { return cloud_->size(); }
+  [[nodiscard]] bool empty() const { return cloud_->empty(); }
+  [[nodiscard]] std::size_t voxelCount() const { return voxels_.size(); }
+
+  /// The live points. References and indices are invalidated by the next mutation.
+  [[nodiscard]] const Cloud& points() const { return *cloud_; }
+  /// The same live cloud as a PCL shared pointer (e.g. for setInputTarget); its contents follow the map.
+  [[nodiscard]] Cloud::ConstPtr cloudPtr() const { return cloud_; }
+
+  /// Index into points() of the point nearest to q within max_dist (ties: lower index), or -1.
+  /// sq_dist (may be null) receives the squared distance, or is left untouched when -1 is returned.
+  [[nodiscard]] int nearest(const Eigen::Vector3f& q, float max_dist, float* sq_dist) const;
+
+  /// nearest() for many queries; indices[i] = -1 and sq_dists[i] = 0 where none is within max_dist.
+  void nearestBatch(const std::vector<Eigen::Vector3f, Eigen::aligned_allocator<Eigen::Vector3f>>& queries,
+                    float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const;
+
+  /// A KD-tree over a snapshot of points() (same indices), built on first use after each mutation;
+  /// thread-safe. Rebuilding costs far more than a voxel query saves (docs/performance.md): prefer nearest().
+  [[nodiscard]] std::shared_ptr<const KdTree> kdtree() const;
+
+  /// The map sorted by voxel (x, y, z), then insertion order within a voxel: equal for equal inserts.
+  [[nodiscard]] Cloud exportCloud() const;
+
+  /// Fused label evidence of points()[index] (label and probability are also in the MapPoint).
+  [[nodiscard]] const LabelEvidence& labelEvidence(std::size_t index) const { return state_[index].labels; }
+
+  /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are recomputed.
+  [[nodiscard]] std::uint64_t normalsComputed() const { return normals_computed_; }
+  /// Incremented by every mutation; lets callers cache things derived from the map.
+  [[nodiscard]] std::uint64_t revision() const { return revision_; }
+
+ private:
+  /// A voxel keeps its points' positions next to their indices, so queries touch one array per voxel.
+  struct Entry {
+    float x, y, z;
+    std::uint32_t index;
+  };
+  struct Voxel {
+    std::vector<Entry> entries;
+  };
+  /// Per-point data that the MapPoint has no room for.
+  struct PointState {
+    LabelEvidence labels;
+    float intensity_sum = 0.0F;
+    /// Squared distance of the farthest neighbour used for the normal (normal_radius² when fewer than
+    /// k were found): a new point closer than this changes the neighbourhood.
+    float neighbourhood_sq = 0.0F;
+  };
+  using VoxelTable = std::unordered_map<VoxelKey, Voxel, VoxelKeyHash>;
+  struct Candidate {
+    float sq_dist;
+    std::uint32_t index;
+  };
+
+  [[nodiscard]] VoxelKey keyOf(const Eigen::Vector3f& p) const;
+  [[nodiscard]] int nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_dist) const;
+  void collectWithin(const Eigen::Vector3f& q, float radius, std::vector<Candidate>& out) const;
+  void addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Voxel& voxel, std::uint32_t frame);
+  void reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t frame, InsertStats& stats);
+  void markDirty(std::uint32_t index);
+  void markNeighbourhoodChanged(const Eigen::Vector3f& changed_point, std::vector<Candidate>& scratch);
+  std::size_t recomputeDirtyNormals();
+  void estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch);
+  std::vector<std::uint32_t> detachFarPoints(const Eigen::Vector3f& center, float radius);
+  void compact(const std::vector<std::uint32_t>& sorted_removed);
+  void movePoint(std::uint32_t from, std::uint32_t to);
+
+  VoxelMapConfig config_;
+  float inverse_voxel_size_ = 1.0F;
+  Cloud::Ptr cloud_;
+  std::vector<PointState> state_;
+  VoxelTable voxels_;
+  std::vector<std::uint32_t> dirty_;
+  std::vector<std::uint8_t> is_dirty_;
+  std::uint64_t normals_computed_ = 0;
+  std::uint64_t revision_ = 0;
+  std::vector<Candidate> scratch_;
+
+  mutable std::mutex kdtree_mutex_;
+  mutable std::shared_ptr<const KdTree> kdtree_;
+  mutable std::uint64_t kdtree_revision_ = 0;
+};
+
+}  // namespace swicp::map
+
+namespace swicp {
+// The shared API contract names the map types at namespace swicp level as well.
+using map::VoxelMap;
+using map::VoxelMapConfig;
+}  // namespace swicp

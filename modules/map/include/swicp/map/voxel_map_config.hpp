@@ -1,0 +1,51 @@
+#pragma once
+// Settings of the world-frame local map, read from the [map] section of a config file.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace swicp {
+class IniDocument;
+}
+
+namespace swicp::map {
+
+/// One documented [map] key, for `--help` texts and "did you mean" suggestions.
+struct ConfigKeyDoc {
+  std::string name;
+  std::string default_value;
+  std::string description;
+};
+
+struct VoxelMapConfig {
+  /// Edge of the cubic voxels the map is hashed into (m).
+  double voxel_size = 1.0;
+  /// A voxel stops accepting new points once it holds this many.
+  std::size_t max_points_per_voxel = 20;
+  /// A scan point closer than this to an existing map point is not added; it re-observes that point (m).
+  double min_spacing = 0.1;
+  /// A scan point within this distance of a map point counts as a re-observation of the nearest one,
+  /// whether or not it is added itself (m). Must lie in [min_spacing, voxel_size].
+  double reobservation_radius = 0.5;
+  /// removeFarFrom() drops every point farther than this from the given centre (m).
+  double max_radius = 100.0;
+  /// Normals come from a PCA over the k nearest map points (the point itself included) ...
+  std::size_t normal_neighbours = 10;
+  /// ... found within this radius (m) ...
+  double normal_radius = 1.0;
+  /// ... and a point with fewer neighbours than this gets normal 0 and planarity 0 (no normal).
+  std::size_t min_normal_neighbours = 5;
+
+  /// Throws swicp::Error "[map] <key>: <problem>" for the first bad value.
+  void validate() const;
+
+  /// Reads the [map] section (all keys optional; defaults above). Unknown keys and bad values throw
+  /// swicp::Error "<file>:<line>: [map] <key>: ..." (with a suggestion for a misspelt key).
+  static VoxelMapConfig fromIni(const IniDocument& doc, const std::string& section = "map");
+
+  /// Every key fromIni() accepts, with its default and meaning.
+  static const std::vector<ConfigKeyDoc>& keys();
+};
+
+}  // namespace swicp::map

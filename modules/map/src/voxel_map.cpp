@@ -1,0 +1,122 @@
+#include <algorithm>
+#include <cmath>
+
+#include "swicp/map/voxel_map.hpp"
+
+namespace swicp::map {
+
+VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config), cloud_(new Cloud) {
+  config_.validate();
+  inverse_voxel_size_ = static_cast<float>(1.0 / config_.voxel_size);
+}
+
+VoxelMap::~VoxelMap() = default;
+
+VoxelKey VoxelMap::keyOf(const Eigen::Vector3f& p) const { return voxelOf(p.x(), p.y(), p.z(), inverse_voxel_size_); }
+
+InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame) {
+  InsertStats stats;
+  const auto reobservation = static_cast<float>(config_.reobservation_radius);
+  const auto spacing_sq = static_cast<float>(config_.min_spacing * config_.min_spacing);
+  for (const ScanPoint& p : world_points.points) {
+    const Eigen::Vector3f position(p.x, p.y, p.z);
+    if (!position.allFinite()) {
+      ++stats.rejected_invalid;
+      continue;
+    }
+    float sq = 0.0F;
+    const int near = nearest(position, reobservation, &sq);
+    if (near >= 0) reobserve(static_cast<std::uint32_t>(near), p, frame, stats);
+    if (near >= 0 && sq < spacing_sq) {
+      ++stats.rejected_spacing;
+      continue;
+    }
+    Voxel& voxel = voxels_[keyOf(position)];
+    if (voxel.entries.size() >= config_.max_points_per_voxel) {
+      ++stats.rejected_full;
+      continue;
+    }
+    markNeighbourhoodChanged(position, scratch_);
+    addPoint(p, position, voxel, frame);
+    ++stats.added;
+  }
+  stats.normals_recomputed = recomputeDirtyNormals();
+  ++revision_;
+  return stats;
+}
+
+void VoxelMap::addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Voxel& voxel, std::uint32_t frame) {
+  const auto index = static_cast<std::uint32_t>(cloud_->size());
+  PointState state;
+  state.labels = LabelEvidence(p.label, p.probability);
+  state.intensity_sum = std::isfinite(p.intensity) ? p.intensity : 0.0F;
+  // No neighbourhood yet: any point within the normal radius changes it.
+  state.neighbourhood_sq = static_cast<float>(config_.normal_radius * config_.normal_radius);
+
+  MapPoint m;
+  m.x = position.x();
+  m.y = position.y();
+  m.z = position.z();
+  m.intensity = state.intensity_sum;
+  m.label = state.labels.label();
+  m.probability = state.labels.probability();
+  m.observations = 1;
+  m.last_seen = frame;
+  cloud_->push_back(m);
+  state_.push_back(state);
+  is_dirty_.push_back(0);
+  voxel.entries.push_back({m.x, m.y, m.z, index});
+  markDirty(index);
+}
+
+void VoxelMap::reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t frame, InsertStats& stats) {
+  MapPoint& m = (*cloud_)[index];
+  if (m.last_seen == frame) return;  // once per frame, whatever the number of scan points nearby
+  PointState& state = state_[index];
+  ++m.observations;
+  m.last_seen = frame;
+  state.labels.vote(p.label, p.probability);
+  if (std::isfinite(p.intensity)) state.intensity_sum += p.intensity;
+  m.label = state.labels.label();
+  m.probability = state.labels.probability();
+  m.intensity = state.intensity_sum / static_cast<float>(state.labels.votes());
+  ++stats.reobserved;
+}
+
+void VoxelMap::markDirty(std::uint32_t index) {
+  if (is_dirty_[index] != 0) return;
+  is_dirty_[index] = 1;
+  dirty_.push_back(index);
+}
+
+void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point, std::vector<Candidate>& scratch) {
+  collectWithin(changed_point, static_cast<float>(config_.normal_radius), scratch);
+  for (const Candidate& c : scratch) {
+    // The point's k nearest change only if the new (or removed) point is not beyond its farthest one.
+    if (c.sq_dist <= state_[c.index].neighbourhood_sq) markDirty(c.index);
+  }
+}
+
+void VoxelMap::clear() {
+  cloud_->clear();
+  state_.clear();
+  voxels_.clear();
+  dirty_.clear();
+  is_dirty_.clear();
+  ++revision_;
+}
+
+VoxelMap::Cloud VoxelMap::exportCloud() const {
+  std::vector<const VoxelTable::value_type*> ordered;
+  ordered.reserve(voxels_.size());
+  for (const auto& item : voxels_) ordered.push_back(&item);
+  std::sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) { return a->first < b->first; });
+  Cloud out;
+  out.reserve(cloud_->size());
+  for (const auto* item : ordered) {
+    for (const Entry& e : item->second.entries) out.push_back((*cloud_)[e.index]);
+  }
+  return out;
+}
+
+}  // namespace swicp::map

@@ -203,8 +203,20 @@ void writeTimes(const std::filesystem::path& path, const std::vector<double>& ti
   closeOrFail(out, path);
 }
 
+namespace {
+
+/// The exact matrix inverse: published Tr matrices are orthonormal only to ~1e-6, so the rigid inverse
+/// (transpose) would make Tr·I·Tr⁻¹ differ from I by that much.
+Eigen::Isometry3d generalInverse(const Eigen::Isometry3d& T) {
+  Eigen::Isometry3d inverse;
+  inverse.matrix() = T.matrix().inverse();
+  return inverse;
+}
+
+}  // namespace
+
 Trajectory lidarToCamera(const Trajectory& lidar_poses, const Eigen::Isometry3d& Tr) {
-  const Eigen::Isometry3d Tr_inv = Tr.inverse();
+  const Eigen::Isometry3d Tr_inv = generalInverse(Tr);
   Trajectory out;
   out.reserve(lidar_poses.size());
   for (const auto& T : lidar_poses) out.push_back(Tr * T * Tr_inv);
@@ -212,7 +224,7 @@ Trajectory lidarToCamera(const Trajectory& lidar_poses, const Eigen::Isometry3d&
 }
 
 Trajectory cameraToLidar(const Trajectory& camera_poses, const Eigen::Isometry3d& Tr) {
-  const Eigen::Isometry3d Tr_inv = Tr.inverse();
+  const Eigen::Isometry3d Tr_inv = generalInverse(Tr);
   Trajectory out;
   out.reserve(camera_poses.size());
   for (const auto& T : camera_poses) out.push_back(Tr_inv * T * Tr);

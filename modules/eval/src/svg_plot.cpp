@@ -8,7 +8,6 @@
 #include <limits>
 
 #include "swicp/core/error.hpp"
-#include "swicp/eval/report.hpp"
 
 namespace swicp::eval {
 namespace {
@@ -24,6 +23,29 @@ std::string num(double v) {
   std::array<char, 32> buffer{};
   std::snprintf(buffer.data(), buffer.size(), "%.2f", v);
   return buffer.data();
+}
+
+/// A grid label with just the decimals the step needs, and never "-0".
+std::string tickLabel(double value, double step) {
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
+  if (std::abs(value) < 0.5 * step) value = 0.0;
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.*f", decimals, value);
+  return buffer.data();
+}
+
+std::string xmlEscape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 /// Drops the axis along which the ground truth varies least (vertical for a driving car).
@@ -89,18 +111,18 @@ void writeGrid(std::ofstream& out, const View& v) {
     const double x = toX(v, h);
     out << "<line x1=\"" << num(x) << "\" y1=\"" << v.origin_px << "\" x2=\"" << num(x) << "\" y2=\"" << bottom
         << "\"/><text stroke=\"none\" x=\"" << num(x) << "\" y=\"" << bottom + 18 << "\" text-anchor=\"middle\">"
-        << num(h) << "</text>\n";
+        << tickLabel(h, step) << "</text>\n";
   }
   for (double u = std::ceil(v.min_v / step) * step; u <= v.min_v + v.span; u += step) {
     const double y = toY(v, u);
     out << "<line x1=\"" << v.origin_px << "\" y1=\"" << num(y) << "\" x2=\"" << right << "\" y2=\"" << num(y)
         << "\"/><text stroke=\"none\" x=\"" << v.origin_px - 6 << "\" y=\"" << num(y + 4)
-        << "\" text-anchor=\"end\">" << num(u) << "</text>\n";
+        << "\" text-anchor=\"end\">" << tickLabel(u, step) << "</text>\n";
   }
   out << "</g>\n<rect x=\"" << v.origin_px << "\" y=\"" << v.origin_px << "\" width=\"" << v.plot_px
       << "\" height=\"" << v.plot_px << "\" fill=\"none\" stroke=\"#333333\"/>\n";
   out << "<text x=\"" << v.origin_px + v.plot_px / 2 << "\" y=\"" << bottom + 40
-      << "\" text-anchor=\"middle\" font-size=\"14\">" << names[v.axis_h] << " [m] (grid " << num(step)
+      << "\" text-anchor=\"middle\" font-size=\"14\">" << names[v.axis_h] << " [m] (grid " << tickLabel(step, step)
       << " m)</text>\n";
   out << "<text x=\"18\" y=\"" << v.origin_px + v.plot_px / 2 << "\" text-anchor=\"middle\" font-size=\"14\" "
       << "transform=\"rotate(-90 18 " << v.origin_px + v.plot_px / 2 << ")\">" << names[v.axis_v] << " [m]</text>\n";
@@ -117,7 +139,7 @@ void writeLegend(std::ofstream& out, const View& v, const std::string& title, co
   const double x = v.origin_px + 10;
   const double y = v.origin_px + 20;
   out << "<text x=\"" << v.origin_px << "\" y=\"" << v.origin_px - 20 << "\" font-size=\"16\">"
-      << jsonString(title).substr(1, jsonString(title).size() - 2) << "</text>\n";
+      << xmlEscape(title) << "</text>\n";
   out << "<rect x=\"" << x - 5 << "\" y=\"" << y - 14 << "\" width=\"170\" height=\"64\" fill=\"white\" "
       << "fill-opacity=\"0.85\" stroke=\"#999999\"/>\n";
   out << "<line x1=\"" << x << "\" y1=\"" << y - 4 << "\" x2=\"" << x + 30 << "\" y2=\"" << y - 4

@@ -309,8 +309,12 @@ WeightPipeline WeightPipeline::fromConfig(const IniDocument& config, const Label
   const LabelArgs label_args(labels);
   for (const auto& name : names) {
     Stage stage = readStage(config, name);
-    stage.library = PluginLibrary::open(findPlugin(stage.plugin, search_path),
-                                        stage.plugin.find('/') == std::string::npos ? stage.plugin : "");
+    const bool is_path = stage.plugin.find('/') != std::string::npos;
+    // A path names one file; relative to the config's folder like plugin_dirs, never to the CWD.
+    const std::string target = is_path && fs::path(stage.plugin).is_relative()
+                                   ? (configFolder(config) / stage.plugin).string()
+                                   : stage.plugin;
+    stage.library = PluginLibrary::open(findPlugin(target, search_path), is_path ? "" : stage.plugin);
     validateAgainstDocs(config, stage);
     createStage(config, labels, label_args, stage);
     impl->stages.push_back(std::move(stage));

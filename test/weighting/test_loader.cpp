@@ -161,6 +161,16 @@ TEST(PluginLoader, WorldWritableFileOrDirectoryIsRefused) {
   EXPECT_TRUE(contains(e.what(), "directory is world-writable")) << e.what();
 }
 
+TEST(PluginLoader, SymlinkInWorldWritableDirectoryIsRefused) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "open");
+  fs::create_symlink(testPlugin("test_constant"), dir.path() / "open" / "libswicp_plugin_test_constant.so");
+  fs::permissions(dir.path() / "open", fs::perms::all);
+  const WeightError e = openError(dir.path() / "open" / "libswicp_plugin_test_constant.so");
+  EXPECT_EQ(e.kind(), Kind::insecure);
+  EXPECT_TRUE(contains(e.what(), (dir.path() / "open").string() + ": refusing")) << e.what();
+}
+
 TEST(PluginLoader, LibraryStaysLoadedWhilePolicyLives) {
   const fs::path file = testPlugin("test_constant");
   std::optional<PolicyPtr> policy;  // optional: the deleter (and its library handle) dies with it
@@ -193,6 +203,13 @@ TEST(PluginLoader, VerbosePrintsTheLoadedFile) {
   setPluginVerbose(false);
   EXPECT_TRUE(contains(output, "loaded weight plugin 'test_constant'")) << output;
   EXPECT_TRUE(contains(output, testPlugin("test_constant").string())) << output;
+}
+
+TEST(PluginLoader, VerboseEnvironmentVariableAlsoPrints) {
+  const ScopedEnv env("SWICP_VERBOSE", "1");
+  testing::internal::CaptureStderr();
+  PluginLibrary::open(testPlugin("test_constant"));
+  EXPECT_TRUE(contains(testing::internal::GetCapturedStderr(), testPlugin("test_constant").string()));
 }
 
 TEST(PluginLoader, ComputeExceptionDoesNotCrossTheBoundary) {

@@ -231,5 +231,16 @@ TEST(WeightPipelineConfig, PluginDirsAreRelativeToTheConfigFolder) {
   EXPECT_EQ(e.kind(), Kind::abi_mismatch);  // the file calls itself test_constant, not mine
 }
 
+TEST(WeightPipelineConfig, PluginGivenAsPathIsRelativeToTheConfigFolder) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "lib");
+  fs::copy_file(testPluginDir() / "libswicp_plugin_test_constant.so", dir.path() / "lib" / "anything.so");
+  const fs::path file = dir.path() / "path.ini";
+  std::ofstream(file) << "[pipeline]\nstages = c\n[stage.c]\nplugin = lib/anything.so\nvalue = 0.25\n";
+  auto pipeline = WeightPipeline::fromConfig(IniDocument::load(file), labels("semantickitti"));
+  EXPECT_FLOAT_EQ(run(pipeline, probabilities({0.5F}))[0], 0.25F);
+  EXPECT_TRUE(contains(pipeline.describe(), (dir.path() / "lib" / "anything.so").string())) << pipeline.describe();
+}
+
 }  // namespace
 }  // namespace swicp::test

@@ -77,7 +77,7 @@ void requireNotWorldWritable(const fs::path& file) {
   std::error_code ec;
   const fs::path resolved = fs::weakly_canonical(file, ec);
   const fs::path real_file = ec ? file : resolved;
-  for (const fs::path& path : {file, real_file, real_file.parent_path()}) {
+  for (const fs::path& path : {file, file.parent_path(), real_file, real_file.parent_path()}) {
     struct stat info {};
     if (path.empty() || ::stat(path.c_str(), &info) != 0) continue;
     if ((info.st_mode & S_IWOTH) != 0) {

@@ -66,8 +66,8 @@ TEST(KittiMetric, ConstantYawBiasGivesExpectedDegreesPer100m) {
   // Ground truth drives straight; the estimate turns by δ = 0.01° more per frame. A segment of length
   // L spans k = 2L + 1 frames, so E has rotation angle k·δ, and r_err = k·δ / L rad per m, i.e.
   // 100 · δ[°] · (2L + 1) / L  °/100 m = 2° · (1 + 1 / (2L)) /100 m for δ = 0.01°.
-  // Tolerance: the devkit's float32 acos quantises cos θ by 6e-8, i.e. θ by 3e-8/θ ≤ 1e-6 rad at
-  // θ ≥ 0.035 rad (L = 100): below 3e-5 relative.
+  // Tolerance: the devkit sums the trace in float32 (ulp 2.4e-7 near 3) and rounds d to float32, so
+  // cos θ is off by up to ~1e-7 and θ by ~1e-7/θ ≤ 3e-6 rad at θ ≥ 0.035 rad (L = 100): < 1e-4 relative.
   const double delta_deg = 0.01;
   const Trajectory gt = integrate(kFrames, yawStep(0, kStep));
   const Trajectory est = integrate(kFrames, yawStep(delta_deg * kPi / 180.0, kStep));
@@ -76,10 +76,10 @@ TEST(KittiMetric, ConstantYawBiasGivesExpectedDegreesPer100m) {
   for (const auto& row : metric.per_length) {
     if (row.segment_count == 0) continue;
     const double expected = 100.0 * delta_deg * (2.0 * row.length_m + 1.0) / row.length_m;
-    EXPECT_NEAR(row.rotation_deg_per_100m, expected, 3e-5 * expected) << row.length_m;
+    EXPECT_NEAR(row.rotation_deg_per_100m, expected, 1e-4 * expected) << row.length_m;
     expected_sum += expected * static_cast<double>(row.segment_count);
   }
-  EXPECT_NEAR(metric.rotation_deg_per_100m, expected_sum / static_cast<double>(metric.segment_count), 1e-4);
+  EXPECT_NEAR(metric.rotation_deg_per_100m, expected_sum / static_cast<double>(metric.segment_count), 2e-4);
 }
 
 TEST(KittiMetric, PiIsExactNot314) {

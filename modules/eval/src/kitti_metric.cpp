@@ -28,7 +28,8 @@ float devkitRotationError(const Eigen::Matrix4d& E) {
   const auto a = static_cast<float>(E(0, 0));
   const auto b = static_cast<float>(E(1, 1));
   const auto c = static_cast<float>(E(2, 2));
-  const auto d = static_cast<float>(0.5 * (static_cast<double>(a) + b + c - 1.0));
+  const float trace = a + b + c;  // summed in float, as the devkit's expression 0.5*(a+b+c-1.0) does
+  const auto d = static_cast<float>(0.5 * (static_cast<double>(trace) - 1.0));
   return std::acos(std::max(std::min(d, 1.0F), -1.0F));
 }
 

@@ -71,6 +71,11 @@ TEST_F(Poses, NonRigidRotationIsRejected) {
   EXPECT_THAT(errorOf([&] { (void)swicp::io::readKittiPoses(path("mirror.txt")); }), HasSubstr(":1: rotation part has det"));
 }
 
+TEST_F(Poses, ImplausiblyLargeTranslationIsRejected) {
+  writeText(path("far.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 3e12 0 1 0 0 0 0 1 0\n");
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readKittiPoses(path("far.txt")); }), HasSubstr(":2: translation"));
+}
+
 TEST_F(Poses, BlankLinesOnlyAllowedAtTheEnd) {
   writeText(path("trail.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n\n  \n");
   EXPECT_EQ(swicp::io::readKittiPoses(path("trail.txt")).size(), 1U);

@@ -162,6 +162,15 @@ TEST_F(ScanIo, AsciiPcdWithIntegerLabelAndNoProbabilityGetsDefaults) {
   EXPECT_EQ(scan[0].intensity, 0.0F);
 }
 
+TEST_F(ScanIo, TruncatedBinaryPcdIsAnErrorNotACrash) {
+  writeText(path("short.pcd"),
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA binary\n12345678");
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readPcdScan(path("short.pcd")); }), HasSubstr(path("short.pcd").string()));
+  writeText(path("garbage.pcd"), "this is not a point cloud\n");
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readPcdScan(path("garbage.pcd")); }), HasSubstr("not a readable PCD"));
+}
+
 TEST_F(ScanIo, PcdProbabilityOutOfRangeNamesPoint) {
   writeText(path("b.pcd"),
             "VERSION 0.7\nFIELDS x y z probability\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"

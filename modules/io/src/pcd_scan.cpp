@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include "swicp/core/error.hpp"
@@ -33,6 +34,58 @@ double fieldValue(std::uint8_t datatype, const std::uint8_t* ptr) {
     case pcl::PCLPointField::FLOAT32: return load<float>(ptr);
     case pcl::PCLPointField::FLOAT64: return load<double>(ptr);
     default: return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+std::size_t fieldBytes(std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8:
+    case pcl::PCLPointField::UINT8: return 1;
+    case pcl::PCLPointField::INT16:
+    case pcl::PCLPointField::UINT16: return 2;
+    case pcl::PCLPointField::FLOAT64: return 8;
+    default: return 4;
+  }
+}
+
+/// PCL prints its own multi-line diagnostics for bad files; ours is the one-line Error, so PCL is muted
+/// while reading (restored afterwards).
+class QuietPcl {
+ public:
+  QuietPcl() : saved_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(saved_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL saved_;
+};
+
+void requireSaneHeader(pcl::PCDReader& reader, const std::filesystem::path& path) {
+  pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  int data_type = 0;
+  unsigned int data_index = 0;
+  if (reader.readHeader(path.string(), header, origin, orientation, version, data_type, data_index) < 0) {
+    fail(path, "not a readable PCD file (bad header)");
+  }
+  if (header.fields.empty()) fail(path, "not a readable PCD file (no FIELDS)");
+  if (static_cast<std::size_t>(header.width) * header.height == 0) fail(path, "PCD file has no points");
+}
+
+/// Never trust a header: every field must lie inside a point and every point inside the data.
+void requireConsistentLayout(const pcl::PCLPointCloud2& blob, const std::filesystem::path& path) {
+  for (const auto& field : blob.fields) {
+    if (static_cast<std::size_t>(field.offset) + fieldBytes(field.datatype) > blob.point_step) {
+      fail(path, "field '" + field.name + "' lies outside the point record");
+    }
+  }
+  const std::size_t row_bytes = static_cast<std::size_t>(blob.width) * blob.point_step;
+  if (blob.row_step < row_bytes ||
+      static_cast<std::size_t>(blob.row_step) * blob.height > blob.data.size()) {
+    fail(path, "point data is shorter than the header's WIDTH x HEIGHT");
   }
 }
 
@@ -92,9 +145,18 @@ Scan readPcdScan(const std::filesystem::path& path, ReadStats* stats) {
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  if (reader.read(path.string(), blob) < 0) fail(path, "not a readable PCD file");
+  int status = -1;
+  try {
+    const QuietPcl quiet;
+    requireSaneHeader(reader, path);  // PCL 1.13's read() crashes on a header without FIELDS
+    status = reader.read(path.string(), blob);
+  } catch (const std::exception& e) {
+    fail(path, std::string("not a readable PCD file: ") + e.what());
+  }
+  if (status < 0) fail(path, "not a readable PCD file");
   const std::size_t count = static_cast<std::size_t>(blob.width) * blob.height;
   if (count == 0) fail(path, "PCD file has no points");
+  requireConsistentLayout(blob, path);
   const auto x = requiredColumn(blob, "x", path);
   const auto y = requiredColumn(blob, "y", path);
   const auto z = requiredColumn(blob, "z", path);

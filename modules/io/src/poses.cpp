@@ -27,6 +27,14 @@ void checkRotation(const Eigen::Matrix3d& R, const std::filesystem::path& path, 
   if (R.determinant() <= 0.0) failAtLine(path, line, "rotation part has det <= 0 (a reflection, not a rotation)");
 }
 
+/// Beyond 1e9 m (far past any geodetic coordinate) squared distances overflow float32, which the KITTI
+/// metric uses; such a value is a corrupt file, not a trajectory.
+void checkTranslation(const Eigen::Vector3d& t, const std::filesystem::path& path, std::size_t line) {
+  if (t.cwiseAbs().maxCoeff() > kMaxTranslation) {
+    failAtLine(path, line, "translation " + formatNumber(t.cwiseAbs().maxCoeff()) + " m is implausibly large (> 1e9 m)");
+  }
+}
+
 Eigen::Isometry3d poseFromRowMajor(const std::vector<double>& v, std::size_t first) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
@@ -86,6 +94,7 @@ Trajectory readKittiPoses(const std::filesystem::path& path) {
     }
     Eigen::Isometry3d pose = poseFromRowMajor(v, 0);
     checkRotation(pose.linear(), path, lines[i].number);
+    checkTranslation(pose.translation(), path, lines[i].number);
     poses.push_back(pose);
   }
   if (poses.empty()) fail(path, "no poses in file");
@@ -134,6 +143,7 @@ Trajectory readTumPoses(const std::filesystem::path& path, std::vector<double>* 
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = q.normalized().toRotationMatrix();
     pose.translation() = Eigen::Vector3d(v[1], v[2], v[3]);
+    checkTranslation(pose.translation(), path, line.number);
     poses.push_back(pose);
     stamps.push_back(v[0]);
   }
@@ -165,6 +175,7 @@ Eigen::Isometry3d readCalibTr(const std::filesystem::path& path) {
     }
     Eigen::Isometry3d Tr = poseFromRowMajor(v, 0);
     checkRotation(Tr.linear(), path, line.number);
+    checkTranslation(Tr.translation(), path, line.number);
     return Tr;
   }
   fail(path, "no 'Tr:' line (LiDAR-to-camera transform) in calibration file");

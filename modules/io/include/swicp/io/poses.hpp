@@ -19,9 +19,12 @@ using Trajectory = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen
 
 /// Tolerance of the rigidity check: ‖RᵀR − I‖_F must not exceed it (KITTI files carry 7 digits).
 inline constexpr double kRotationTolerance = 1e-3;
+/// Largest accepted translation component (m); larger values are treated as a corrupt file.
+inline constexpr double kMaxTranslation = 1e9;
 
 /// Reads a KITTI pose file. Each line must hold exactly 12 finite numbers whose rotation part is a
-/// rotation (‖RᵀR − I‖_F ≤ kRotationTolerance, det R > 0). Blank lines are allowed only at the end.
+/// rotation (‖RᵀR − I‖_F ≤ kRotationTolerance, det R > 0) and translation components ≤ kMaxTranslation.
+/// Blank lines are allowed only at the end.
 /// The matrices are kept exactly as written (no re-orthonormalisation), as the KITTI devkit does.
 Trajectory readKittiPoses(const std::filesystem::path& path);
 void writeKittiPoses(const std::filesystem::path& path, const Trajectory& poses);

@@ -60,3 +60,10 @@ swicp_cli_test(lidar_frame_without_calib_is_usage_error RC 2 ONE_LINE_ERROR
 swicp_cli_test(unknown_frame_is_usage_error RC 2 ONE_LINE_ERROR
   ARGS --gt ${inputs}/six_poses.txt --est ${inputs}/six_poses.txt --est-frame world
   STDERR "must be 'camera' or 'lidar'")
+swicp_cli_test(two_sequences_pool_their_segments REQUIRE "${gt00}" RC 0
+  ARGS --gt ${gt00} --est ${gt00} --gt ${gt00} --est ${gt00} --json ${inputs}/pooled.json
+  STDOUT "pooled over 2 sequences" "segments +6566[^0-9]"
+  JSON ${inputs}/pooled.json JSON_HAS "\"pooled\": {" "\"segment_count\": 6566" JSON_LACKS "nan")
+swicp_cli_test(unpaired_gt_and_est_is_usage_error RC 2 ONE_LINE_ERROR
+  ARGS --gt ${inputs}/six_poses.txt --gt ${inputs}/six_poses.txt --est ${inputs}/six_poses.txt
+  STDERR "one --est per --gt")

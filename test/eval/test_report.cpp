@@ -54,6 +54,29 @@ TEST(Report, LongRunTableHasPerLengthRowsAndJsonHasCounts) {
   EXPECT_THAT(json, HasSubstr("\"pairs\": 1199"));
 }
 
+TEST(Report, PoolingIsSegmentWeightedNotAMeanOfSequences) {
+  // Sequence A: 1600 frames of 0.5 m with 1 % drift; B: 600 frames with 3 % drift. A has many more
+  // segments, so the pooled translation error must be their segment-weighted mean, far below (1+3)/2.
+  const auto gt_a = swicp::test::integrate(1600, swicp::test::yawStep(0, 0.5));
+  const auto est_a = swicp::test::integrate(1600, swicp::test::yawStep(0, 0.505));
+  const auto gt_b = swicp::test::integrate(600, swicp::test::yawStep(0, 0.5));
+  const auto est_b = swicp::test::integrate(600, swicp::test::yawStep(0, 0.515));
+  const auto a = swicp::eval::evaluate(gt_a, est_a);
+  const auto b = swicp::eval::evaluate(gt_b, est_b);
+  const auto pooled = swicp::eval::pool({a, b});
+  const double na = static_cast<double>(a.kitti.segment_count);
+  const double nb = static_cast<double>(b.kitti.segment_count);
+  ASSERT_GT(na, 3 * nb);
+  EXPECT_EQ(pooled.pooled.segment_count, a.kitti.segment_count + b.kitti.segment_count);
+  EXPECT_NEAR(pooled.pooled.translation_percent,
+              (na * a.kitti.translation_percent + nb * b.kitti.translation_percent) / (na + nb), 1e-9);
+  EXPECT_LT(pooled.pooled.translation_percent, 0.5 * (a.kitti.translation_percent + b.kitti.translation_percent) - 0.3);
+  const std::string json = swicp::eval::toJson(pooled);
+  EXPECT_THAT(json, HasSubstr("\"pooled\": {"));
+  EXPECT_THAT(json, HasSubstr("\"segment_count\": " + std::to_string(pooled.pooled.segment_count)));
+  EXPECT_THAT(swicp::eval::formatTable(pooled), HasSubstr("pooled over 2 sequences"));
+}
+
 TEST(Report, JsonNumbersAndStringsAreValidJson) {
   EXPECT_EQ(swicp::eval::jsonNumber(std::nan("")), "null");
   EXPECT_EQ(swicp::eval::jsonNumber(1.0 / 0.0), "null");

@@ -145,12 +145,59 @@ std::string toJson(const EvaluationReport& r) {
   return out + "}\n";
 }
 
-void writeJson(const std::filesystem::path& path, const EvaluationReport& report) {
+namespace {
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::trunc);
   if (!out) fail(path, "cannot open for writing");
-  out << toJson(report);
+  out << text;
   out.close();
   if (!out) fail(path, "write failed");
 }
+
+std::string indent(const std::string& text, const std::string& prefix) {
+  std::string out;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    out += (start == 0 ? "" : prefix) + line + (end == std::string::npos ? "" : "\n");
+    start = end == std::string::npos ? text.size() : end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+void writeJson(const std::filesystem::path& path, const EvaluationReport& report) { writeText(path, toJson(report)); }
+
+PooledReport pool(std::vector<EvaluationReport> sequences) {
+  PooledReport report;
+  std::vector<KittiSegment> all;
+  for (const auto& s : sequences) all.insert(all.end(), s.kitti.segments.begin(), s.kitti.segments.end());
+  report.pooled = summarizeKitti(std::move(all));
+  report.sequences = std::move(sequences);
+  return report;
+}
+
+std::string formatTable(const PooledReport& report) {
+  std::ostringstream out;
+  for (const auto& s : report.sequences) out << formatTable(s) << '\n';
+  out << "==== pooled over " << report.sequences.size() << " sequences (segment-weighted, as the KITTI benchmark)\n";
+  appendKittiTable(out, report.pooled);
+  return out.str();
+}
+
+std::string toJson(const PooledReport& report) {
+  std::string out = "{\n  \"sequences\": [";
+  for (std::size_t i = 0; i < report.sequences.size(); ++i) {
+    std::string one = toJson(report.sequences[i]);
+    if (!one.empty() && one.back() == '\n') one.pop_back();
+    out += std::string(i == 0 ? "\n    " : ",\n    ") + indent(one, "    ");
+  }
+  out += "\n  ],\n  \"pooled\": " + jsonKitti(report.pooled) + "\n}\n";
+  return out;
+}
+
+void writeJson(const std::filesystem::path& path, const PooledReport& report) { writeText(path, toJson(report)); }
 
 }  // namespace swicp::eval

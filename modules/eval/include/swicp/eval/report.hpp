@@ -3,6 +3,7 @@
 // (field list in docs/metrics.md). No NaN is ever written: undefined values become JSON null.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "swicp/eval/kitti_metric.hpp"
 #include "swicp/eval/trajectory_error.hpp"
@@ -27,6 +28,18 @@ EvaluationReport evaluate(const Trajectory& gt, const Trajectory& est);
 std::string formatTable(const EvaluationReport& report);
 std::string toJson(const EvaluationReport& report);
 void writeJson(const std::filesystem::path& path, const EvaluationReport& report);
+
+/// Several sequences evaluated together: the KITTI numbers pooled over all their segments
+/// (segment-weighted, as the devkit's benchmark average), plus each sequence's own report.
+struct PooledReport {
+  std::vector<EvaluationReport> sequences;
+  KittiMetric pooled;
+};
+PooledReport pool(std::vector<EvaluationReport> sequences);
+std::string formatTable(const PooledReport& report);
+/// {"sequences": [<one report each>], "pooled": {<kitti fields>}}
+std::string toJson(const PooledReport& report);
+void writeJson(const std::filesystem::path& path, const PooledReport& report);
 
 /// Minimal JSON helpers (also used by the odometry report writer).
 std::string jsonString(const std::string& text);

@@ -8,6 +8,7 @@ include(SwicpOptions)
 
 option(SWICP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SWICP_BUILD_BENCHMARKS "Build the Google Benchmark harness" ON)
+option(SWICP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, see scripts/fuzz.sh)" OFF)
 
 find_package(MPI COMPONENTS C QUIET)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters features registration)
@@ -23,6 +24,9 @@ set(SWICP_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_DATADIR}/swicp/configs")
 add_subdirectory(modules)
 add_subdirectory(plugins)
 add_subdirectory(apps)
+if(SWICP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(SWICP_BUILD_TESTS)
   find_package(GTest REQUIRED)

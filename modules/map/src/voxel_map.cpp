@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "swicp/map/voxel_map.hpp"
+#include "voxel_walk.hpp"
 
 namespace swicp::map {
 
@@ -36,7 +37,7 @@ InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std
       ++stats.rejected_full;
       continue;
     }
-    markNeighbourhoodChanged(position, scratch_);
+    markNeighbourhoodChanged(position);
     addPoint(p, position, voxel, frame);
     ++stats.added;
   }
@@ -66,6 +67,7 @@ void VoxelMap::addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Vox
   state_.push_back(state);
   is_dirty_.push_back(0);
   voxel.entries.push_back({m.x, m.y, m.z, index});
+  voxel.max_neighbourhood_sq = std::max(voxel.max_neighbourhood_sq, state.neighbourhood_sq);
   markDirty(index);
 }
 
@@ -89,11 +91,25 @@ void VoxelMap::markDirty(std::uint32_t index) {
   dirty_.push_back(index);
 }
 
-void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point, std::vector<Candidate>& scratch) {
-  collectWithin(changed_point, static_cast<float>(config_.normal_radius), scratch);
-  for (const Candidate& c : scratch) {
-    // The point's k nearest change only if the new (or removed) point is not beyond its farthest one.
-    if (c.sq_dist <= state_[c.index].neighbourhood_sq) markDirty(c.index);
+void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
+  const auto radius_sq = static_cast<float>(config_.normal_radius * config_.normal_radius);
+  detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, changed_point, &radius_sq,
+                        [&](const Voxel& voxel, float gap_sq) {
+                          if (gap_sq > voxel.max_neighbourhood_sq) return;
+                          for (const Entry& e : voxel.entries) {
+                            const float d = (Eigen::Vector3f(e.x, e.y, e.z) - changed_point).squaredNorm();
+                            // A point's k nearest change only if the new (or removed) point is not
+                            // beyond its farthest one.
+                            if (d <= state_[e.index].neighbourhood_sq) markDirty(e.index);
+                          }
+                        });
+}
+
+void VoxelMap::refreshVoxelBound(const Eigen::Vector3f& point_in_voxel) {
+  Voxel& voxel = voxels_.at(keyOf(point_in_voxel));
+  voxel.max_neighbourhood_sq = 0.0F;
+  for (const Entry& e : voxel.entries) {
+    voxel.max_neighbourhood_sq = std::max(voxel.max_neighbourhood_sq, state_[e.index].neighbourhood_sq);
   }
 }
 
@@ -107,7 +123,7 @@ void VoxelMap::clear() {
 }
 
 VoxelMap::Cloud VoxelMap::exportCloud() const {
-  std::vector<const VoxelTable::value_type*> ordered;
+  std::vector<const Voxels::Item*> ordered;
   ordered.reserve(voxels_.size());
   for (const auto& item : voxels_) ordered.push_back(&item);
   std::sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) { return a->first < b->first; });

@@ -37,6 +37,7 @@ std::size_t VoxelMap::recomputeDirtyNormals() {
     estimateNormal(index, scratch_);
     is_dirty_[index] = 0;
   }
+  for (const std::uint32_t index : dirty_) refreshVoxelBound((*cloud_)[index].getVector3fMap());
   const std::size_t count = dirty_.size();
   normals_computed_ += count;
   dirty_.clear();
@@ -46,19 +47,12 @@ std::size_t VoxelMap::recomputeDirtyNormals() {
 void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch) {
   MapPoint& m = (*cloud_)[index];
   const Eigen::Vector3f p(m.x, m.y, m.z);
-  collectWithin(p, static_cast<float>(config_.normal_radius), scratch);
   const std::size_t k = config_.normal_neighbours;
+  // Ties are broken by index, so the neighbourhood does not depend on the order voxels are visited.
+  nearestK(p, k, static_cast<float>(config_.normal_radius), scratch);
   PointState& state = state_[index];
-  state.neighbourhood_sq = static_cast<float>(config_.normal_radius * config_.normal_radius);
-  if (scratch.size() > k) {
-    // Ties broken by index so the chosen neighbourhood does not depend on voxel iteration order.
-    const auto closer = [](const Candidate& a, const Candidate& b) {
-      return a.sq_dist < b.sq_dist || (a.sq_dist == b.sq_dist && a.index < b.index);
-    };
-    std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k - 1), scratch.end(), closer);
-    state.neighbourhood_sq = scratch[k - 1].sq_dist;
-    scratch.resize(k);
-  }
+  state.neighbourhood_sq = scratch.size() == k ? scratch.back().sq_dist
+                                               : static_cast<float>(config_.normal_radius * config_.normal_radius);
   if (scratch.size() < config_.min_normal_neighbours) {
     clearNormal(m);
     return;

@@ -32,7 +32,7 @@ std::size_t VoxelMap::removeFarFrom(const Eigen::Vector3d& center) {
   // The remaining points that had a removed point among their neighbours need a new normal.
   for (const std::uint32_t index : removed) {
     const MapPoint& m = (*cloud_)[index];
-    markNeighbourhoodChanged(Eigen::Vector3f(m.x, m.y, m.z), scratch_);
+    markNeighbourhoodChanged(Eigen::Vector3f(m.x, m.y, m.z));
   }
   std::sort(removed.begin(), removed.end());
   compact(removed);
@@ -45,11 +45,12 @@ std::vector<std::uint32_t> VoxelMap::detachFarPoints(const Eigen::Vector3f& cent
   const float radius_sq = radius * radius;
   const auto voxel_size = static_cast<float>(config_.voxel_size);
   std::vector<std::uint32_t> removed;
-  for (auto it = voxels_.begin(); it != voxels_.end();) {
+  for (std::size_t i = 0; i < voxels_.size();) {
+    auto& item = voxels_.item(i);
     float near_sq = 0.0F;
     float far_sq = 0.0F;
-    boxDistances(it->first, voxel_size, center, near_sq, far_sq);
-    auto& entries = it->second.entries;
+    boxDistances(item.first, voxel_size, center, near_sq, far_sq);
+    auto& entries = item.second.entries;
     if (far_sq > radius_sq) {  // not entirely inside: test its points
       const auto beyond = [&](const Entry& e) {
         return (Eigen::Vector3f(e.x, e.y, e.z) - center).squaredNorm() > radius_sq;
@@ -60,7 +61,11 @@ std::vector<std::uint32_t> VoxelMap::detachFarPoints(const Eigen::Vector3f& cent
       if (near_sq > radius_sq) entries.clear();
       else entries.erase(std::remove_if(entries.begin(), entries.end(), beyond), entries.end());
     }
-    it = entries.empty() ? voxels_.erase(it) : std::next(it);
+    if (entries.empty()) {
+      voxels_.eraseAt(i);  // the last voxel moves to i: look at i again
+    } else {
+      ++i;
+    }
   }
   return removed;
 }

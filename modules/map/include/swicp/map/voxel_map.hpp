@@ -13,7 +13,6 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,6 +23,7 @@
 #include "swicp/map/label_evidence.hpp"
 #include "swicp/map/voxel_key.hpp"
 #include "swicp/map/voxel_map_config.hpp"
+#include "swicp/map/voxel_table.hpp"
 
 
 namespace swicp::map {
@@ -104,6 +104,8 @@ class VoxelMap {
   };
   struct Voxel {
     std::vector<Entry> entries;
+    /// Upper bound of the entries' neighbourhood_sq: lets a change skip voxels it cannot affect.
+    float max_neighbourhood_sq = 0.0F;
   };
   /// Per-point data that the MapPoint has no room for.
   struct PointState {
@@ -113,7 +115,7 @@ class VoxelMap {
     /// k were found): a new point closer than this changes the neighbourhood.
     float neighbourhood_sq = 0.0F;
   };
-  using VoxelTable = std::unordered_map<VoxelKey, Voxel, VoxelKeyHash>;
+  using Voxels = VoxelTable<Voxel>;
   struct Candidate {
     float sq_dist;
     std::uint32_t index;
@@ -121,11 +123,13 @@ class VoxelMap {
 
   [[nodiscard]] VoxelKey keyOf(const Eigen::Vector3f& p) const;
   [[nodiscard]] int nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_dist) const;
-  void collectWithin(const Eigen::Vector3f& q, float radius, std::vector<Candidate>& out) const;
+  /// The k nearest within radius, ascending by (distance, index).
+  void nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, std::vector<Candidate>& out) const;
   void addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Voxel& voxel, std::uint32_t frame);
   void reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t frame, InsertStats& stats);
   void markDirty(std::uint32_t index);
-  void markNeighbourhoodChanged(const Eigen::Vector3f& changed_point, std::vector<Candidate>& scratch);
+  void markNeighbourhoodChanged(const Eigen::Vector3f& changed_point);
+  void refreshVoxelBound(const Eigen::Vector3f& point_in_voxel);
   std::size_t recomputeDirtyNormals();
   void estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch);
   std::vector<std::uint32_t> detachFarPoints(const Eigen::Vector3f& center, float radius);
@@ -136,7 +140,7 @@ class VoxelMap {
   float inverse_voxel_size_ = 1.0F;
   Cloud::Ptr cloud_;
   std::vector<PointState> state_;
-  VoxelTable voxels_;
+  Voxels voxels_;
   std::vector<std::uint32_t> dirty_;
   std::vector<std::uint8_t> is_dirty_;
   std::uint64_t normals_computed_ = 0;

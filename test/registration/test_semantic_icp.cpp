@@ -239,6 +239,37 @@ TEST(SemanticIcp, TargetWithoutNormalsGetsEstimatedNormals) {
   EXPECT_LT((r.pose.translation() - truth.translation()).norm(), 1e-4);
 }
 
+TEST(SemanticIcp, IterationCapKeepsTheEstimateButIsNotConvergence) {
+  std::mt19937 rng(12);
+  const Eigen::Isometry3d truth = randomMotion(rng, 8.0, 1.5);
+  SemanticICP<> icp;
+  icp.setMaxCorrespondenceDistance(4.0);
+  icp.setMaximumIterations(2);
+  icp.setInputTarget(std::make_shared<MapCloud>(roomScene()));
+  const AlignResult r = alignTo(icp, sourceFrom(roomScene(), truth, 3));
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.report.failure.empty()) << r.report.failure;
+  EXPECT_EQ(r.report.iterations, 2);
+  EXPECT_LT((r.pose.translation() - truth.translation()).norm(), truth.translation().norm());  // progressed
+}
+
+// The whole alignment, not only the search, is bit-identical for 1 and 2 threads.
+TEST(SemanticIcp, ThreadCountDoesNotChangeTheAlignment) {
+  std::mt19937 rng(14);
+  const Eigen::Isometry3d truth = randomMotion(rng, 6.0, 1.0);
+  const MapCloud scene = roomScene(0.2);  // enough points for the search to really run in parallel
+  Eigen::Matrix4f result[2];
+  for (unsigned threads : {1U, 2U}) {
+    SemanticICP<> icp;
+    icp.setMaxCorrespondenceDistance(3.0);
+    icp.setNumberOfThreads(threads);
+    icp.setInputTarget(std::make_shared<MapCloud>(scene));
+    alignTo(icp, sourceFrom(scene, truth, 2));
+    result[threads - 1] = icp.getFinalTransformation();
+  }
+  EXPECT_EQ(result[0], result[1]);
+}
+
 // A plain PCL user: pcl::PointXYZ source through the pcl::Registration interface.
 TEST(SemanticIcp, WorksForPlainPclPointXyzSources) {
   std::mt19937 rng(9);

@@ -309,7 +309,7 @@ void SemanticICP<PointSource>::computeTransformation(PointCloudSource& output, c
   if (ok) this->final_transformation_ = pose.matrix().template cast<float>();
   report_.converged = this->converged_;
   report_.iterations = this->nr_iterations_;
-  if (ok && !this->converged_) report_.failure = "not converged within " + std::to_string(this->max_iterations_) + " iterations";
+  // Hitting the iteration cap is not a failure (the estimate is kept); hasConverged() tells it apart.
 
   const Eigen::Matrix4f& T = this->final_transformation_;
   for (PointSource& p : output) p.getVector4fMap() = T * Eigen::Vector4f(p.x, p.y, p.z, 1.0F);

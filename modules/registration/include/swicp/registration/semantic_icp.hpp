@@ -62,7 +62,9 @@ struct RegistrationReport {
   double lever_arm = 1.0;           ///< L (m) scaling the rotation parameters
   std::size_t matched = 0;          ///< matches with a usable normal, before weighting
   double weight_sum = 0.0;
-  std::string failure;              ///< why the registration failed; empty when it did not
+  /// Why the registration stopped early (final transformation = guess); empty when it ran to
+  /// convergence or to the iteration cap (then converged tells which).
+  std::string failure;
 };
 
 template <typename PointSource = ScanPoint>

@@ -1,10 +1,11 @@
 // Weight pipeline cost per correspondence batch and its share of an ICP iteration.
 //   BM_Pipeline/<n>        default.ini's 4 stages (stability, robust_kernel adaptive, C_sem, lambda) on n
 //   BM_IcpIteration/<n>    one SemanticICP iteration (search + solve, uniform weights) with n points
-//   BM_OverheadRatio/<n>   both measured in the same loop; counter overhead_pct = pipeline / iteration
+//   BM_OverheadRatio/<n>   both measured in the same loop (thread CPU time); overhead_pct = pipeline / iteration
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <random>
 
 #include "swicp/registration/semantic_icp.hpp"
@@ -123,6 +124,14 @@ void BM_IcpIteration(benchmark::State& state) {
 }
 BENCHMARK(BM_IcpIteration)->Arg(20000)->Unit(benchmark::kMillisecond);
 
+/// This thread's CPU time: on a shared, loaded machine wall time would charge other processes' work
+/// (preemptions) to whichever of the two measured parts happened to be running.
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void BM_OverheadRatio(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Batch batch(n);
@@ -141,16 +150,15 @@ void BM_OverheadRatio(benchmark::State& state) {
   constexpr int kIterations = 5;
   icp.setMaximumIterations(kIterations);
   double pipeline_s = 0, icp_s = 0;
-  using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
-    const auto t0 = Clock::now();
+    const double t0 = threadCpuSeconds();
     pipeline.compute(view, w.data(), error);
-    const auto t1 = Clock::now();
+    const double t1 = threadCpuSeconds();
     ScanCloud out;
     icp.align(out, Eigen::Matrix4f::Identity());
-    const auto t2 = Clock::now();
-    pipeline_s += std::chrono::duration<double>(t1 - t0).count();
-    icp_s += std::chrono::duration<double>(t2 - t1).count() / std::max(1, icp.report().iterations);
+    const double t2 = threadCpuSeconds();
+    pipeline_s += t1 - t0;
+    icp_s += (t2 - t1) / std::max(1, icp.report().iterations);
   }
   state.counters["overhead_pct"] = 100.0 * pipeline_s / icp_s;
   state.counters["pipeline_us"] = 1e6 * pipeline_s / static_cast<double>(state.iterations());
@@ -158,6 +166,32 @@ void BM_OverheadRatio(benchmark::State& state) {
 }
 BENCHMARK(BM_OverheadRatio)->Arg(20000)->Unit(benchmark::kMillisecond);
 
+}  // namespace
+
+
+namespace {
+// One stage at a time (plugin defaults), to see where the pipeline's time goes.
+void BM_Stage(benchmark::State& state, const std::string& stage_config) {
+  const Batch batch(20000);
+  auto pipeline = swicp::WeightPipeline::fromConfig(swicp::IniDocument::parse(stage_config, "bench.ini"),
+                                                    swicp::LabelMap::builtin("semantickitti"));
+  std::vector<float> w(batch.residual.size());
+  std::string error;
+  const auto view = batch.view();
+  for (auto _ : state) {
+    pipeline.compute(view, w.data(), error);
+    benchmark::DoNotOptimize(w.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_Stage, none, std::string("[dataset]\n"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, stability, std::string("[pipeline]\nstages = stability\n"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, huber_fixed, std::string("[pipeline]\nstages = robust_kernel\n"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, huber_adaptive,
+                  std::string("[pipeline]\nstages = robust_kernel\n[stage.robust_kernel]\nadaptive = true\n"))
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, semantic_compatibility, std::string("[pipeline]\nstages = semantic_compatibility\n"))
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, class_weight, std::string("[pipeline]\nstages = class_weight\n"))->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 BENCHMARK_MAIN();

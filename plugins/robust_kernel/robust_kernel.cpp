@@ -5,7 +5,9 @@
 //   tukey          w = (1 - (r/c)^2)^2 for |r| <= c, else 0
 // c is `scale` (metres) or, with adaptive = true, c = adaptive_factor * 1.4826 * MAD(r) clamped to
 // [min_scale, max_scale]: 1.4826 * MAD is a robust estimate of the residual standard deviation that a
-// few gross outliers cannot inflate (MAD = median |r_i - median r| of the batch).
+// few gross outliers cannot inflate (MAD = median |r_i - median r| of the batch). Large batches use an
+// evenly strided subset of `mad_samples` residuals: the median of 4096 samples is within ~2 % of the
+// batch's (standard error ~1.25 sigma / sqrt(n)), at a fraction of the cost of two selections over all.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -40,13 +42,14 @@ float kernelWeight(Kernel kernel, float r, float c) {
 
 class RobustKernel {
  public:
-  static constexpr std::array<swicp_param_doc, 6> kParams = {{
+  static constexpr std::array<swicp_param_doc, 7> kParams = {{
       {"kernel", "huber", "huber|cauchy|geman_mcclure|tukey", "robust kernel turned into an IRLS weight"},
       {"scale", "0.1", "(0, 100]", "kernel scale c in metres (used when adaptive = false)"},
       {"adaptive", "false", "true|false", "c = adaptive_factor * 1.4826 * MAD of the batch's residuals"},
       {"adaptive_factor", "1.345", "(0, 100]", "multiple of the robust sigma (1.345: Huber's 95 % efficiency)"},
       {"min_scale", "0.01", "(0, 100]", "lower clamp of the adaptive scale, metres"},
       {"max_scale", "1.0", "(0, 100]", "upper clamp of the adaptive scale, metres"},
+      {"mad_samples", "4096", "integer [0, 1000000000]", "residuals (evenly strided) used for the MAD; 0 = all"},
   }};
 
   static std::unique_ptr<RobustKernel> create(const swicp::plugin::CreateContext& context) {
@@ -58,6 +61,7 @@ class RobustKernel {
     policy->factor_ = p.real("adaptive_factor");
     policy->min_scale_ = p.real("min_scale");
     policy->max_scale_ = p.real("max_scale");
+    policy->mad_samples_ = static_cast<std::size_t>(p.integer("mad_samples"));
     if (policy->min_scale_ > policy->max_scale_) {
       throw swicp::plugin::ParameterError(p.where() + "min_scale must not exceed max_scale");
     }
@@ -77,7 +81,10 @@ class RobustKernel {
   }
 
   float adaptiveScale(const swicp_weight_batch& batch) {
-    scratch_.assign(batch.residual, batch.residual + batch.count);
+    const std::size_t n = batch.count;
+    const std::size_t stride = mad_samples_ == 0 || n <= mad_samples_ ? 1 : (n + mad_samples_ - 1) / mad_samples_;
+    scratch_.clear();
+    for (std::size_t i = 0; i < n; i += stride) scratch_.push_back(batch.residual[i]);
     const float center = median(scratch_);
     for (auto& value : scratch_) value = std::fabs(value - center);
     const double sigma = 1.4826 * static_cast<double>(median(scratch_));
@@ -90,6 +97,7 @@ class RobustKernel {
   double factor_ = 1.345;
   double min_scale_ = 0.01;
   double max_scale_ = 1.0;
+  std::size_t mad_samples_ = 4096;
   std::vector<float> scratch_;  // compute() is never called concurrently on one policy (ABI rule)
 };
 

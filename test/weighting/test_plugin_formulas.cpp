@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "swicp/weighting/weight_error.hpp"
 #include "test_batch.hpp"
@@ -77,6 +78,21 @@ TEST(RobustKernelPlugin, AdaptiveScaleFollowsMadAndIgnoresOutlierMagnitude) {
   BatchData tight({withResidual(0.0F), withResidual(0.001F), withResidual(0.2F)});
   const auto clamped = DirectPolicy("robust_kernel", {{"adaptive", "true"}, {"min_scale", "0.05"}}).compute(tight);
   EXPECT_FLOAT_EQ(clamped[2], 0.05F / 0.2F);
+}
+
+TEST(RobustKernelPlugin, SubsampledMadEstimatesTheResidualSigma) {
+  // 20000 Gaussian residuals (sigma 5 cm): 1.4826 * MAD estimates sigma, so c ~ 1.345 * 0.05 whether
+  // the MAD uses every residual or a strided subset of 4096 (tolerance: 4 standard errors of a median
+  // of 4096 samples, ~1.25 / sqrt(4096) = 2 % each).
+  std::mt19937 rng(11);
+  std::normal_distribution<float> noise(0.0F, 0.05F);
+  BatchData batch;
+  for (int i = 0; i < 20000; ++i) batch.add(withResidual(noise(rng)));
+  batch.add(withResidual(1.0F));
+  const float all = DirectPolicy("robust_kernel", {{"adaptive", "true"}, {"mad_samples", "0"}}).compute(batch).back();
+  const float subset = DirectPolicy("robust_kernel", {{"adaptive", "true"}}).compute(batch).back();
+  EXPECT_NEAR(all, 1.345 * 0.05, 0.04 * 1.345 * 0.05);  // w(1 m) = c / 1 m
+  EXPECT_NEAR(subset, all, 0.08 * all);
 }
 
 TEST(SemanticCompatibilityPlugin, AgreeGivesPDisagreeGivesOneMinusP) {

@@ -8,7 +8,7 @@
 // constant-velocity prediction would be. Without the data set, a synthetic street scene is used.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -97,11 +97,18 @@ const Data& data() {
   return d;
 }
 
+/// CPU time of this thread: the machine is shared, so wall time would measure the neighbours' load.
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 Eigen::Vector3d framePosition(int f) { return {kStep * static_cast<double>(f), 0.0, 0.0}; }
 
 /// The map after `frames` pseudo-frames, each inserted and then cropped around its position.
-std::unique_ptr<VoxelMap> buildMap(int frames) {
-  auto map = std::make_unique<VoxelMap>();
+std::unique_ptr<VoxelMap> buildMap(int frames, const swicp::map::VoxelMapConfig& config = {}) {
+  auto map = std::make_unique<VoxelMap>(config);
   for (int f = 0; f < frames; ++f) {
     map->insert(data().map_frames[static_cast<std::size_t>(f)], static_cast<std::uint32_t>(f));
     map->removeFarFrom(framePosition(f));
@@ -115,23 +122,26 @@ const VoxelMap& fullMap() {
 }
 
 void describe(benchmark::State& state) {
+  std::size_t with_normal = 0;
+  for (const auto& m : fullMap().points()) with_normal += m.planarity > 0.0F ? 1 : 0;
+  state.counters["with_normal"] = static_cast<double>(with_normal) / static_cast<double>(fullMap().size());
   state.counters["map_points"] = static_cast<double>(fullMap().size());
   state.counters["real_data"] = data().real ? 1.0 : 0.0;
 }
 
 // ---- insertion and cropping ----------------------------------------------------------------------
 
-/// One steady-state frame: insert a 0.5 m scan subset into the 29-frame map, then crop.
+/// One steady-state frame: insert a 0.5 m scan subset into the 29-frame map, then crop (thread CPU time).
 void BM_InsertFrame(benchmark::State& state) {
   swicp::map::InsertStats stats;
   std::size_t removed = 0;
   for (auto _ : state) {
     auto map = buildMap(kFrames - 1);
-    const auto t0 = std::chrono::steady_clock::now();
+    map->setThreads(static_cast<std::size_t>(state.range(0)));
+    const double t0 = threadSeconds();
     stats = map->insert(data().map_frames.back(), kFrames - 1);
     removed = map->removeFarFrom(framePosition(kFrames - 1));
-    const auto t1 = std::chrono::steady_clock::now();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    state.SetIterationTime(threadSeconds() - t0);
   }
   describe(state);
   state.counters["scan_points"] = static_cast<double>(data().map_frames.back().size());
@@ -140,7 +150,27 @@ void BM_InsertFrame(benchmark::State& state) {
   state.counters["normals_recomputed"] = static_cast<double>(stats.normals_recomputed);
   state.counters["removed"] = static_cast<double>(removed);
 }
-BENCHMARK(BM_InsertFrame)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InsertFrame)->Arg(1)->Arg(2)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+
+/// Cropping one frame's shell: a 40 m radius so that 0.72 m of motion really drops points (the
+/// scans rarely reach 100 m), including the normal updates of the new map border (thread CPU time).
+void BM_CropFrame(benchmark::State& state) {
+  swicp::map::VoxelMapConfig config;
+  config.max_radius = 40.0;
+  std::size_t removed = 0;
+  std::size_t size = 0;
+  for (auto _ : state) {
+    auto map = buildMap(kFrames - 1, config);
+    map->insert(data().map_frames.back(), kFrames - 1);
+    size = map->size();
+    const double t0 = threadSeconds();
+    removed = map->removeFarFrom(framePosition(kFrames - 1));
+    state.SetIterationTime(threadSeconds() - t0);
+  }
+  state.counters["map_points"] = static_cast<double>(size);
+  state.counters["removed"] = static_cast<double>(removed);
+}
+BENCHMARK(BM_CropFrame)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
 
 /// First frame into an empty map: every point is new and needs a normal.
 void BM_InsertFirstFrame(benchmark::State& state) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <random>
 
 #include "map_test_util.hpp"
@@ -149,6 +151,19 @@ TEST(VoxelMapNormals, IncrementalUpdatesMatchAFreshMap) {
     with_normal += b.planarity > 0.0F ? 1 : 0;
   }
   EXPECT_GT(with_normal, fresh.size() / 2);
+}
+
+TEST(VoxelMapNormals, ThreadCountDoesNotChangeTheResult) {
+  auto build = [](std::size_t threads) {
+    auto map = std::make_unique<VoxelMap>();
+    map->setThreads(threads);
+    for (std::uint32_t f = 0; f < 3; ++f) map->insert(structuredScene(10 + f, static_cast<float>(f)), f);
+    return map->exportCloud();
+  };
+  const auto one = build(1);
+  const auto two = build(2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(std::memcmp(&one[i], &two[i], sizeof(MapPoint)), 0) << i;
 }
 
 }  // namespace

@@ -23,6 +23,20 @@ void clearNormal(MapPoint& m) {
   m.curvature = 0.0F;
 }
 
+/// Interleaves the low 21 bits of the three voxel coordinates (offset to be non-negative).
+std::uint64_t mortonCode(const VoxelKey& k) {
+  const auto spread = [](std::int32_t v) {
+    std::uint64_t x = static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) + (1U << 20U)) & 0x1fffffULL;
+    x = (x | (x << 32U)) & 0x1f00000000ffffULL;
+    x = (x | (x << 16U)) & 0x1f0000ff0000ffULL;
+    x = (x | (x << 8U)) & 0x100f00f00f00f00fULL;
+    x = (x | (x << 4U)) & 0x10c30c30c30c30c3ULL;
+    x = (x | (x << 2U)) & 0x1249249249249249ULL;
+    return x;
+  };
+  return spread(k.x) | (spread(k.y) << 1U) | (spread(k.z) << 2U);
+}
+
 Eigen::Vector3d orient(Eigen::Vector3d n) {
   Eigen::Index axis = 0;
   n.cwiseAbs().maxCoeff(&axis);
@@ -32,10 +46,25 @@ Eigen::Vector3d orient(Eigen::Vector3d n) {
 }  // namespace
 
 std::size_t VoxelMap::recomputeDirtyNormals() {
-  std::sort(dirty_.begin(), dirty_.end());
-  for (const std::uint32_t index : dirty_) {
-    estimateNormal(index, scratch_);
-    is_dirty_[index] = 0;
+  // Spatial (Morton) order: consecutive estimates then share voxels in cache, which matters more than
+  // arithmetic here. The order does not change any result.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+  order.reserve(dirty_.size());
+  for (const std::uint32_t index : dirty_) order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size(); ++i) dirty_[i] = order[i].second;
+  const auto count_signed = static_cast<std::ptrdiff_t>(dirty_.size());
+  // Each estimate reads positions and writes only its own point, so any split gives the same result.
+  const int threads = dirty_.size() >= 512 ? static_cast<int>(threads_) : 1;
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<Candidate> scratch;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < count_signed; ++i) {
+      const std::uint32_t index = dirty_[static_cast<std::size_t>(i)];
+      estimateNormal(index, scratch);
+      is_dirty_[index] = 0;
+    }
   }
   for (const std::uint32_t index : dirty_) refreshVoxelBound((*cloud_)[index].getVector3fMap());
   const std::size_t count = dirty_.size();
@@ -48,11 +77,16 @@ void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scrat
   MapPoint& m = (*cloud_)[index];
   const Eigen::Vector3f p(m.x, m.y, m.z);
   const std::size_t k = config_.normal_neighbours;
-  // Ties are broken by index, so the neighbourhood does not depend on the order voxels are visited.
-  nearestK(p, k, static_cast<float>(config_.normal_radius), scratch);
+  const auto radius = static_cast<float>(config_.normal_radius);
   PointState& state = state_[index];
-  state.neighbourhood_sq = scratch.size() == k ? scratch.back().sq_dist
-                                               : static_cast<float>(config_.normal_radius * config_.normal_radius);
+  // Search a smaller ball first: if it already holds k points they are the k nearest overall, and it
+  // prunes most voxels. Points usually gain neighbours, so the previous k-th distance (with slack) is
+  // a good guess when there was one. Otherwise search the full radius.
+  const float guess = state.neighbourhood_sq < radius * radius ? 1.2F * std::sqrt(state.neighbourhood_sq) : radius;
+  if (guess < radius) nearestK(p, k, guess, scratch);
+  // Ties are broken by index, so the neighbourhood does not depend on the order voxels are visited.
+  if (guess >= radius || scratch.size() < k) nearestK(p, k, radius, scratch);
+  state.neighbourhood_sq = scratch.size() == k ? scratch.back().sq_dist : radius * radius;
   if (scratch.size() < config_.min_normal_neighbours) {
     clearNormal(m);
     return;
@@ -66,10 +100,15 @@ void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scrat
     cov += d * d.transpose();
   }
   cov /= static_cast<double>(scratch.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+  // The closed-form 3x3 solver is several times faster than the iterative one and, in double, accurate
+  // to far better than the float normal it produces (the plane and cylinder tests check this).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(cov);
   const Eigen::Vector3d lambda = solver.eigenvalues().cwiseMax(0.0);
   const double total = lambda.sum();
-  const double planarity = lambda[1] > 0.0 ? 1.0 - lambda[0] / lambda[1] : 0.0;
+  // The direct solver resolves eigenvalues to ~1e-9 of λ2, so λ1 below 1e-6 λ2 means collinear
+  // neighbours (a 1000:1 patch): no plane, whatever the noise in λ0/λ1 says.
+  const double planarity = lambda[1] > 1e-6 * lambda[2] ? 1.0 - lambda[0] / lambda[1] : 0.0;
   const Eigen::Vector3d normal = orient(solver.eigenvectors().col(0));
   if (solver.info() != Eigen::Success || !(planarity >= kMinPlanarity) || !normal.allFinite() || !(total > 0.0)) {
     clearNormal(m);

@@ -51,6 +51,11 @@ class VoxelMap {
 
   [[nodiscard]] const VoxelMapConfig& config() const { return config_; }
 
+  /// Threads used to re-estimate normals inside insert()/removeFarFrom() (default 1; results do not
+  /// depend on it). Queries are not affected: callers parallelise those themselves.
+  void setThreads(std::size_t threads) { threads_ = threads == 0 ? 1 : threads; }
+  [[nodiscard]] std::size_t threads() const { return threads_; }
+
   /// Fuses world-frame points observed in `frame`: a point within min_spacing of a map point, or
   /// landing in a full voxel, is not added. Each map point within reobservation_radius of a scan point
   /// nearest to it gains one observation per frame (and one label vote, see label_evidence.hpp);
@@ -146,6 +151,7 @@ class VoxelMap {
   std::uint64_t normals_computed_ = 0;
   std::uint64_t revision_ = 0;
   std::vector<Candidate> scratch_;
+  std::size_t threads_ = 1;
 
   mutable std::mutex kdtree_mutex_;
   mutable std::shared_ptr<const KdTree> kdtree_;

@@ -4,3 +4,8 @@ foreach(module core io eval weighting map registration sim odometry)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The documented name of the plugin ABI target (swicp::plugin_abi is the same target).
+if(TARGET swicp_plugin_abi)
+  add_library(swicp::plugin_api ALIAS swicp_plugin_abi)
+endif()

@@ -1,0 +1,5 @@
+add_executable(swicp_simulate main.cpp)
+swicp_target_options(swicp_simulate)
+target_link_libraries(swicp_simulate PRIVATE swicp::sim Boost::program_options)
+set_target_properties(swicp_simulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")
+install(TARGETS swicp_simulate EXPORT swicpTargets)

@@ -1,0 +1,72 @@
+// swicp_simulate: writes a synthetic labelled LiDAR sequence (see docs/simulator.md).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "swicp/core/error.hpp"
+#include "swicp/sim/simulator.hpp"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  po::options_description desc(
+      "swicp_simulate --scenario urban|urban-dynamic|highway|offroad --frames N --seed S --out DIR [options]");
+  long frames = 0;
+  unsigned long long seed = 1;
+  std::string labels = "predicted";
+  swicp::sim::SimOptions opt;
+  std::string out;
+  std::string trajectory;
+  std::string render;
+  std::string confusion;
+  long render_frame = 0;
+  desc.add_options()("help,h", "this help")                                                          //
+      ("scenario", po::value(&opt.scenario)->required(), "urban | urban-dynamic | highway | offroad")  //
+      ("frames", po::value(&frames)->required(), "number of scans (10 Hz)")                            //
+      ("seed", po::value(&seed)->default_value(1), "random seed (same seed, same bytes)")             //
+      ("out", po::value(&out)->required(), "output sequence folder")                                   //
+      ("sensor", po::value(&opt.sensor), "hdl64 | os1-64 | vlp32 (default: hdl64, offroad os1-64)")    //
+      ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                     //
+      ("confusion", po::value(&confusion), "confusion-model config (default configs/sim/confusion_<ontology>.ini)")  //
+      ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")       //
+      ("trajectory", po::value(&trajectory), "follow these KITTI camera-frame poses (first --frames)")  //
+      ("render", po::value(&render), "top-down picture of one scan (.png or .svg)")                    //
+      ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help") != 0U) {
+      std::cout << desc << '\n';
+      return 0;
+    }
+    po::notify(vm);
+    if (frames <= 0) throw swicp::Error("--frames: must be at least 1 (got " + std::to_string(frames) + ")");
+    if (labels != "gt" && labels != "predicted")
+      throw swicp::Error("--labels: must be 'gt' or 'predicted' (got '" + labels + "')");
+    if (render_frame < 0) throw swicp::Error("--render-frame: must not be negative");
+    opt.frames = static_cast<std::size_t>(frames);
+    opt.seed = seed;
+    opt.predicted_labels = labels == "predicted";
+    opt.trajectory = trajectory;
+    opt.render = render;
+    opt.render_frame = static_cast<std::size_t>(render_frame);
+    opt.confusion = confusion;
+    const auto start = std::chrono::steady_clock::now();
+    const auto summary = swicp::sim::simulateSequence(opt, out);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%s: %zu frames, %.1f m, %.0f points/scan, %.1f %% labels wrong, %.1f s (%.1f scans/s)\n",
+                out.c_str(), summary.frames, summary.path_length,
+                static_cast<double>(summary.points) / static_cast<double>(summary.frames),
+                summary.labelled > 0 ? 100.0 * static_cast<double>(summary.mislabelled) / static_cast<double>(summary.labelled) : 0.0,
+                seconds, static_cast<double>(summary.frames) / seconds);
+    return 0;
+  } catch (const po::error& e) {
+    std::cerr << "swicp_simulate: " << e.what() << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "swicp_simulate: " << e.what() << '\n';
+  }
+  return 1;
+}

@@ -1,0 +1,38 @@
+#pragma once
+// Spinning LiDAR models: beam elevations, azimuth steps, range limits and noise, dropouts, the blind box
+// of the carrying vehicle, and the intensity scale of the dataset the model imitates.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace swicp::sim {
+
+struct SensorModel {
+  std::string name;
+  std::vector<float> elevations_deg;  // beam 0 first (highest)
+  int columns = 2000;                 // azimuth steps per revolution
+  double period = 0.1;                // s per revolution (10 Hz)
+  float min_range = 1.0F;             // m
+  float max_range = 120.0F;           // m
+  float range_sigma = 0.02F;          // m, 1-sigma range noise at short range
+  float range_sigma_per_m = 0.0002F;  // additional sigma per metre of range
+  float dropout = 0.01F;              // base probability a return is lost
+  float outlier_rate = 3e-4F;         // spurious early returns (dust, multipath)
+  float mount_height = 1.73F;         // m above the ground
+  float intensity_scale = 1.0F;       // KITTI remission is ~[0,1]; RELLIS-3D's Ouster values are ~1e-2 of that
+  bool organised = false;             // write no-returns as (0,0,0) points (Ouster/RELLIS-3D style)
+  // The carrying vehicle's roof and body below the sensor (sensor frame): rays through it are lost. KITTI's
+  // lowest beam still reaches the ground ~4 m ahead, less behind where the roof is longer.
+  Eigen::Vector3f blind_min{-1.6F, -0.85F, -2.0F};
+  Eigen::Vector3f blind_max{1.0F, 0.85F, -0.5F};
+
+  [[nodiscard]] std::size_t rays() const { return elevations_deg.size() * static_cast<std::size_t>(columns); }
+};
+
+/// "hdl64", "os1-64" or "vlp32"; throws swicp::Error naming the known models otherwise.
+SensorModel sensorModel(std::string_view name);
+std::vector<std::string> sensorNames();
+
+}  // namespace swicp::sim

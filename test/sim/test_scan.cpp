@@ -1,0 +1,236 @@
+// Scene and sweep properties: ids, point counts, moving labels, geometric consistency of the ground
+// truth, non-rigid vegetation, non-planar ground, ego speeds.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "sim_fixture.hpp"
+#include "swicp/sim/scanner.hpp"
+
+namespace swicp::sim::test {
+namespace {
+
+bool isStaticRigid(std::uint32_t id) {
+  // SemanticKITTI road, parking, sidewalk, building, fence, other-structure, pole, sign, trunk
+  static const std::set<std::uint32_t> rigid = {40, 44, 48, 50, 51, 52, 80, 81, 71};
+  return rigid.count(id) != 0;
+}
+
+TEST(SimScan, LabelIdsBelongToTheScenarioOntology) {
+  for (const std::string scenario : {"urban", "highway", "offroad"}) {
+    const Simulator sim(smallOptions(scenario, "vlp32", 3));
+    const LabelMap labels = LabelMap::builtin(sim.scene().ontology);
+    std::set<std::uint32_t> seen;
+    for (std::size_t k = 0; k < 3; k += 2) {
+      const auto scan = sim.groundTruthScan(k);
+      for (const auto& p : scan.cloud) {
+        ASSERT_NE(labels.byId(p.label), nullptr) << scenario << ": id " << semanticId(p.label);
+        if (scenario == "offroad") {
+          EXPECT_EQ(p.label >> 16U, 0U) << "RELLIS-3D has no instance ids";
+        }
+        seen.insert(semanticId(p.label));
+      }
+    }
+    // A real scene has many classes, not a couple of surfaces.
+    EXPECT_GE(seen.size(), scenario == "highway" ? 7U : 9U) << scenario;
+  }
+}
+
+TEST(SimScan, PointCountsMatchTheSensorModels) {
+  {  // KITTI HDL-64E scans hold ~120k points (the six shared real scans: 124k)
+    const Simulator sim(smallOptions("urban", "hdl64", 1));
+    const auto n = sim.groundTruthScan(0).cloud.size();
+    EXPECT_GT(n, 95000U);
+    EXPECT_LE(n, 128000U);
+  }
+  {  // Ouster writes every ray; RELLIS-3D frame 104 has 41 % no-returns (sky above open ground)
+    const Simulator sim(smallOptions("offroad", "os1-64", 1));
+    const auto scan = sim.groundTruthScan(0);
+    EXPECT_EQ(scan.cloud.size(), 64U * 2048U);
+    const double returned =
+        static_cast<double>(std::count(scan.returned.begin(), scan.returned.end(), 1)) / static_cast<double>(scan.cloud.size());
+    EXPECT_GT(returned, 0.45);
+    EXPECT_LT(returned, 0.95);
+    for (std::size_t i = 0; i < scan.cloud.size(); ++i)
+      if (scan.returned[i] == 0) {
+        ASSERT_EQ(scan.cloud[i].getVector3fMap().norm(), 0.0F);
+      }
+  }
+  {
+    const Simulator sim(smallOptions("urban", "vlp32", 1));
+    const auto n = sim.groundTruthScan(0).cloud.size();
+    EXPECT_GT(n, 35000U);
+    EXPECT_LE(n, 32U * 1800U);
+  }
+}
+
+TEST(SimScan, PointsOnAgentsCarryMovingIdsAndOnlyThey) {
+  const Simulator sim(smallOptions("urban-dynamic", "vlp32", 20));
+  const Scene& scene = sim.scene();
+  const LabelMap labels = LabelMap::builtin("semantickitti");
+  std::size_t moving_points = 0;
+  for (std::size_t k = 0; k < 20; k += 6) {
+    const auto scan = sim.groundTruthScan(k);
+    const double t = scene.frameTime(k);
+    const Eigen::Vector3d sensor = sim.lidarPose(k).translation();
+    const auto agents = agentPrimitives(scene.agents, scene.roads, scene.world.terrain(), t, scene.ego.arcLength(t),
+                                        sensor, 1e4);
+    for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+      const std::uint32_t id = semanticId(scan.cloud[i].label);
+      if (id == 1) continue;  // outliers are spurious returns anywhere
+      if (!labels.isMoving(id)) continue;
+      ++moving_points;
+      // The point lies on (within range noise of) some agent's volume.
+      bool on_agent = false;
+      for (const auto& a : agents) {
+        Primitive grown = a;
+        grown.half += Eigen::Vector3f::Constant(0.12F);
+        Interval in;
+        const Eigen::Vector3f w = scan.world[i];
+        if (intersect(grown, grown.center, w, Eigen::Vector3f::UnitZ(), in) && in.t_in <= 0.0F && in.t_out >= 0.0F) {
+          on_agent = true;
+          break;
+        }
+      }
+      EXPECT_TRUE(on_agent) << "moving point off every agent at frame " << k;
+    }
+  }
+  EXPECT_GT(moving_points, 200U) << "urban-dynamic must show moving traffic";
+}
+
+TEST(SimScan, GroundTruthPosesAlignStaticSurfacesWithinNoise) {
+  const Simulator sim(smallOptions("urban", "hdl64", 6));
+  const auto a = sim.groundTruthScan(0);
+  const auto b = sim.groundTruthScan(5);
+  const auto ref = worldPoints(a, sim.lidarPose(0), isStaticRigid);
+  const auto query = worldPoints(b, sim.lidarPose(5), isStaticRigid);
+  const double aligned = median(pointToPlane(ref, *query));
+  // Range noise is 2 cm (1 sigma) in both scans: a median |point-to-plane| of ~2 cm is what noise alone gives.
+  EXPECT_LT(aligned, 0.035);
+  // Control: a 10 cm pose error (mostly seen by the ground, which dominates the points) is visible
+  // with the same measure.
+  Eigen::Isometry3d off = sim.lidarPose(5);
+  off.translation() += Eigen::Vector3d(0.06, 0.06, 0.06);
+  const auto shifted = worldPoints(b, off, isStaticRigid);
+  EXPECT_GT(median(pointToPlane(ref, *shifted)), 2.0 * aligned);
+  EXPECT_GT((sim.lidarPose(5).translation() - sim.lidarPose(0).translation()).norm(), 2.0) << "the ego must move";
+}
+
+TEST(SimScan, VegetationIsNotRigidButBuildingsAre) {
+  const Simulator sim(smallOptions("urban", "hdl64", 4, 11));
+  const auto a = sim.groundTruthScan(0);
+  const auto b = sim.groundTruthScan(3);
+  auto is = [](std::uint32_t want) { return [want](std::uint32_t id) { return id == want; }; };
+  const double building = median(pointToPlane(worldPoints(a, sim.lidarPose(0), is(50)), *worldPoints(b, sim.lidarPose(3), is(50)), 3));
+  pcl::KdTreeFLANN<ScanPoint> tree;
+  const auto veg_a = worldPoints(a, sim.lidarPose(0), is(70));
+  const auto veg_b = worldPoints(b, sim.lidarPose(3), is(70));
+  ASSERT_GT(veg_a->size(), 500U);
+  tree.setInputCloud(veg_a);
+  std::vector<double> nn;
+  std::vector<int> idx;
+  std::vector<float> d2;
+  for (std::size_t i = 0; i < veg_b->size(); i += 5)
+    if (tree.nearestKSearch((*veg_b)[i], 1, idx, d2) == 1) nn.push_back(std::sqrt(d2[0]));
+  // Crowns return from random depths: the nearest earlier return is typically decimetres away.
+  EXPECT_GT(median(nn), 4.0 * building);
+  EXPECT_LT(building, 0.035);
+}
+
+TEST(SimScan, GroundIsNotAPlane) {
+  const Simulator sim(smallOptions("urban", "hdl64", 1, 5));
+  const auto scan = sim.groundTruthScan(0);
+  // Road points within 15 m: residuals about their best plane exceed the 2 cm range noise (camber,
+  // potholes, slope changes), and sidewalks stand a curb above the road.
+  std::vector<Eigen::Vector3d> road;
+  double sidewalk_z = 0.0, road_z = 0.0;
+  int n_sidewalk = 0, n_road = 0;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const auto& p = scan.cloud[i];
+    if (std::hypot(p.x, p.y) > 15.0F) continue;
+    const std::uint32_t id = semanticId(p.label);
+    if (id == 40) {
+      road.push_back(p.getVector3fMap().cast<double>());
+      road_z += p.z;
+      ++n_road;
+    } else if (id == 48) {
+      sidewalk_z += p.z;
+      ++n_sidewalk;
+    }
+  }
+  ASSERT_GT(road.size(), 3000U);
+  ASSERT_GT(n_sidewalk, 300);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& r : road) mean += r;
+  mean /= static_cast<double>(road.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& r : road) cov += (r - mean) * (r - mean).transpose();
+  const double rms = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0) / static_cast<double>(road.size()));
+  EXPECT_GT(rms, 0.025);
+  EXPECT_GT(sidewalk_z / n_sidewalk - road_z / n_road, 0.08);
+}
+
+TEST(SimScan, EgoSpeedsAreTypicalOfEachScenario) {
+  struct Case {
+    std::string scenario;
+    double lo, hi;
+  };
+  for (const Case& c : {Case{"urban", 0.0, 12.6}, Case{"highway", 18.0, 31.0}, Case{"offroad", 0.0, 6.5}}) {
+    const Simulator sim(smallOptions(c.scenario, "vlp32", 600));
+    double max_v = 0.0, sum = 0.0;
+    for (std::size_t k = 1; k < 600; ++k) {
+      const double v = (sim.lidarPose(k).translation() - sim.lidarPose(k - 1).translation()).norm() / 0.1;
+      max_v = std::max(max_v, v);
+      sum += v;
+      if (c.scenario == "highway") {
+        ASSERT_GT(v, c.lo) << "frame " << k;
+      }
+    }
+    EXPECT_LT(max_v, c.hi) << c.scenario;
+    EXPECT_GT(sum / 599.0, c.scenario == "highway" ? 20.0 : (c.scenario == "urban" ? 4.0 : 1.5)) << c.scenario;
+  }
+}
+
+TEST(SimScan, OffroadEgoPitchesAndRolls) {
+  const Simulator sim(smallOptions("offroad", "vlp32", 400));
+  double max_pitch = 0.0, max_roll = 0.0;
+  for (std::size_t k = 0; k < 400; ++k) {
+    const Eigen::Matrix3d r = sim.lidarPose(k).linear();
+    max_pitch = std::max(max_pitch, std::fabs(std::asin(std::clamp(-r(2, 0), -1.0, 1.0))));
+    max_roll = std::max(max_roll, std::fabs(std::atan2(r(2, 1), r(2, 2))));
+  }
+  EXPECT_GT(max_pitch * 180.0 / M_PI, 2.0);
+  EXPECT_GT(max_roll * 180.0 / M_PI, 1.0);
+}
+
+TEST(SimScan, SkewedSweepsSpreadPointTimesOverThePeriod) {
+  SimOptions o = smallOptions("highway", "vlp32", 2);
+  o.skew = true;
+  const Simulator skewed(o);
+  const auto scan = skewed.groundTruthScan(1);
+  float lo = 1.0F, hi = -1.0F;
+  for (const auto& p : scan.cloud) {
+    lo = std::min(lo, p.time);
+    hi = std::max(hi, p.time);
+  }
+  EXPECT_GE(lo, 0.0F);
+  EXPECT_LT(hi, 0.1F);
+  EXPECT_GT(hi, 0.09F);
+  // Each point is in the sensor frame of its own firing time: mapped with that pose it lands where the
+  // ray hit; mapped with the sweep-start pose it is off by the ~2 m the ego drove meanwhile.
+  const double t_frame = skewed.scene().frameTime(1);
+  std::size_t late = 0;
+  for (std::size_t i = 0; i < scan.cloud.size(); i += 13) {
+    const auto& p = scan.cloud[i];
+    if (p.time < 0.08F || semanticId(p.label) == 1) continue;
+    const Eigen::Vector3d local = p.getVector3fMap().cast<double>();
+    const Eigen::Vector3d truth = scan.world[i].cast<double>();
+    EXPECT_LT((skewed.scene().ego.pose(t_frame + p.time) * local - truth).norm(), 0.01);
+    EXPECT_GT((skewed.lidarPose(1) * local - truth).norm(), 1.4);
+    ++late;
+  }
+  EXPECT_GT(late, 100U);
+}
+
+}  // namespace
+}  // namespace swicp::sim::test

@@ -1,0 +1,125 @@
+// The written sequence folder: same seed same bytes, readable by swicp::io::Sequence, ground-truth
+// poses in the KITTI camera convention, and --trajectory replaying real KITTI motion.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "sim_fixture.hpp"
+#include "swicp/io/poses.hpp"
+#include "swicp/io/sequence.hpp"
+
+namespace swicp::sim::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir = fs::path(SWICP_BINARY_DIR) / "test_sim_tmp" / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<fs::path> filesUnder(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir));
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(SimSequence, SameSeedSameBytesDifferentSeedDifferentScans) {
+  SimOptions o = smallOptions("urban", "vlp32", 2, 42);
+  o.predicted_labels = true;
+  o.skew = true;
+  const fs::path a = tempDir("det_a"), b = tempDir("det_b"), c = tempDir("det_c");
+  simulateSequence(o, a);
+  simulateSequence(o, b);
+  o.seed = 43;
+  simulateSequence(o, c);
+  const auto files = filesUnder(a);
+  ASSERT_EQ(files, filesUnder(b));
+  ASSERT_GE(files.size(), 11U);  // 2 x (scan, label, probs, times) + poses, calib, times
+  for (const auto& f : files) EXPECT_EQ(bytes(a / f), bytes(b / f)) << f;
+  EXPECT_NE(bytes(a / "velodyne" / "000001.bin"), bytes(c / "velodyne" / "000001.bin"));
+  EXPECT_NE(bytes(a / "poses.txt"), bytes(c / "poses.txt"));
+}
+
+TEST(SimSequence, FolderReadsBackThroughSequenceWithCameraFramePoses) {
+  const SimOptions o = smallOptions("urban", "vlp32", 4);
+  const fs::path dir = tempDir("readback");
+  simulateSequence(o, dir);
+  const auto seq = io::Sequence::open(dir);
+  ASSERT_EQ(seq.size(), 4U);
+  EXPECT_TRUE(seq.hasLabels());
+  EXPECT_EQ(seq.ontology(), "semantickitti");
+  ASSERT_TRUE(seq.calibTr().has_value());
+  ASSERT_TRUE(seq.groundTruth().has_value());
+  EXPECT_TRUE(seq.groundTruth()->front().isApprox(Eigen::Isometry3d::Identity(), 1e-9));
+  // Camera-frame poses: the camera's z axis looks forward, so travel shows up in z, not x.
+  const Eigen::Vector3d travel = seq.groundTruth()->back().translation();
+  EXPECT_GT(travel.z(), 0.5);
+  EXPECT_LT(std::fabs(travel.y()), 0.3 * travel.norm());
+  // Converting back with Tr recovers the simulator's LiDAR motion.
+  const io::Trajectory lidar = io::cameraToLidar(*seq.groundTruth(), *seq.calibTr());
+  const Simulator sim(o);
+  const Eigen::Isometry3d expected = sim.lidarPose(0).inverse() * sim.lidarPose(3);
+  EXPECT_LT((lidar[3].translation() - expected.translation()).norm(), 1e-4);
+  // Scans and labels as simulated (ground truth here: probabilities are 1).
+  const auto scan = seq.readScan(2);
+  const auto direct = sim.groundTruthScan(2);
+  ASSERT_EQ(scan.size(), direct.cloud.size());
+  for (std::size_t i = 0; i < scan.size(); i += 97) {
+    EXPECT_EQ(semanticId(scan[i].label), semanticId(direct.cloud[i].label));
+    EXPECT_FLOAT_EQ(scan[i].x, direct.cloud[i].x);
+    EXPECT_FLOAT_EQ(scan[i].probability, 1.0F);
+  }
+}
+
+TEST(SimSequence, OffroadWritesTheRellisLayout) {
+  const fs::path dir = tempDir("rellis");
+  simulateSequence(smallOptions("offroad", "vlp32", 2), dir);
+  const auto seq = io::Sequence::open(dir);
+  EXPECT_EQ(seq.ontology(), "rellis3d");
+  EXPECT_EQ(seq.size(), 2U);
+}
+
+TEST(SimSequence, StaleFramesOfALongerRunAreRemoved) {
+  const fs::path dir = tempDir("stale");
+  simulateSequence(smallOptions("urban", "vlp32", 3), dir);
+  simulateSequence(smallOptions("urban", "vlp32", 2), dir);
+  EXPECT_EQ(io::Sequence::open(dir).size(), 2U);
+}
+
+TEST(SimSequence, TrajectoryReplaysKittiGroundTruth) {
+  const fs::path poses = fs::path(SWICP_SHARED_DATA_DIR) / "kitti_gt_poses" / "00.txt";
+  if (!fs::exists(poses)) GTEST_SKIP() << "shared KITTI poses not available";
+  SimOptions o = smallOptions("urban", "vlp32", 30);
+  o.trajectory = poses;
+  const fs::path dir = tempDir("kitti00");
+  const SimSummary summary = simulateSequence(o, dir);
+  const io::Trajectory input = io::readKittiPoses(poses);
+  const io::Trajectory written = io::readKittiPoses(dir / "poses.txt");
+  ASSERT_EQ(written.size(), 30U);
+  for (std::size_t k = 0; k < 30; ++k) {
+    const Eigen::Isometry3d expected = input.front().inverse() * input[k];
+    EXPECT_LT((written[k].translation() - expected.translation()).norm(), 1e-4) << k;
+    EXPECT_TRUE(written[k].linear().isApprox(expected.linear(), 1e-5)) << k;
+  }
+  EXPECT_GT(summary.path_length, 20.0);  // KITTI 00 moves ~0.86 m per frame
+  // The world is built around the replayed path: the scans see road right under the sensor.
+  const auto seq = io::Sequence::open(dir);
+  const auto scan = seq.readScan(10);
+  std::size_t road = 0;
+  for (const auto& p : scan)
+    if (semanticId(p.label) == 40 && std::hypot(p.x, p.y) < 10.0F && std::fabs(p.z + 1.8F) < 0.3F) ++road;
+  EXPECT_GT(road, 500U);  // a VLP-32 has only 6 beams below -8 degrees
+}
+
+}  // namespace
+}  // namespace swicp::sim::test

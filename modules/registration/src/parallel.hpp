@@ -1,39 +1,39 @@
 #pragma once
 // Splits [0, n) into one contiguous chunk per thread. Results must only depend on the index, never on
 // the chunking, so that every thread count gives bit-identical output.
+//
+// Plain std::thread rather than OpenMP: on a shared, oversubscribed machine OpenMP's spinning barrier
+// made two threads twice as slow as one (docs/performance.md); a join simply sleeps. Starting a
+// thread costs ~20-50 µs, small against one correspondence search (~2 ms).
+#include <algorithm>
 #include <cstddef>
 #include <thread>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <vector>
 
 namespace swicp::registration::detail {
 
 inline constexpr std::size_t kMinItemsPerThread = 512;  // below this a thread costs more than it saves
 
-template <typename ChunkFn>
-void parallelChunks(std::size_t n, unsigned threads, ChunkFn&& chunk) {
-#ifdef _OPENMP
-  if (threads > 1 && n >= 2 * kMinItemsPerThread) {
-#pragma omp parallel num_threads(static_cast<int>(threads))
-    {
-      const auto id = static_cast<std::size_t>(omp_get_thread_num());
-      const auto count = static_cast<std::size_t>(omp_get_num_threads());
-      chunk(n * id / count, n * (id + 1) / count);
-    }
-    return;
-  }
-#else
-  (void)threads;
-#endif
-  chunk(std::size_t{0}, n);
-}
-
 inline unsigned resolveThreads(unsigned requested) {
   if (requested > 0) return requested;
   const unsigned hw = std::thread::hardware_concurrency();
   return hw > 0 ? hw : 1;
+}
+
+template <typename ChunkFn>
+void parallelChunks(std::size_t n, unsigned threads, ChunkFn&& chunk) {
+  const std::size_t useful = std::max<std::size_t>(n / kMinItemsPerThread, 1);
+  const std::size_t count = std::min<std::size_t>(threads, useful);
+  if (count <= 1) {
+    chunk(std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> workers;
+  workers.reserve(count - 1);
+  for (std::size_t id = 1; id < count; ++id)
+    workers.emplace_back([&chunk, n, id, count] { chunk(n * id / count, n * (id + 1) / count); });
+  chunk(std::size_t{0}, n / count);
+  for (std::thread& w : workers) w.join();
 }
 
 }  // namespace swicp::registration::detail

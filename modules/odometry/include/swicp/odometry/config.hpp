@@ -1,0 +1,81 @@
+#pragma once
+// The odometry runner's configuration: one aggregate with defaults, split per module, parsed strictly
+// from the [odometry], [map] and [registration] sections of an INI file ([map] by
+// swicp::map::VoxelMapConfig::fromIni). Every key is described by one row of configKeys() (section,
+// key, default, range, doc): the CLI's --help and docs/config.md are generated from / checked against it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swicp/core/ini.hpp"
+#include "swicp/map/voxel_map_config.hpp"
+
+namespace swicp::odometry {
+
+/// Per-frame preprocessing, prediction and sanity checks.
+struct OdometrySettings {
+  double min_range = 2.0;     // m; drops returns from the ego vehicle
+  double max_range = 100.0;   // m; also the scale of the rotation error in the adaptive threshold
+  double map_voxel_size = 0.5;           // m; voxel of the subset inserted into the map
+  double registration_voxel_size = 1.5;  // m; voxel of the coarser subset that is registered
+  bool deskew = true;                    // motion-compensate when the scan has per-point times
+  double scan_period = 0.1;              // s; sweep duration, used when the sequence has no times
+  double deskew_reference = 0.0;         // fraction of the sweep at which the frame's pose is defined
+  double initial_threshold = 2.0;        // m; correspondence distance before any model error is known
+  double min_threshold = 0.3;            // m; lower clamp of the adaptive threshold
+  double max_threshold = 5.0;            // m; upper clamp of the adaptive threshold
+  double min_motion = 0.1;               // m; frames moving less do not update the model error
+  int min_points = 100;                  // registration subset smaller than this -> fallback
+  int min_correspondences = 50;          // fewer correspondences -> fallback
+  double min_inlier_ratio = 0.2;         // correspondences / registered points below this -> fallback
+  double max_correction_translation = 1.5;  // m; |prediction^-1 * result| beyond this -> fallback
+  double max_correction_rotation = 10.0;    // deg; likewise for the rotation
+  bool require_convergence = false;      // treat "hit max iterations" as a failure
+  bool degenerate_fallback = false;      // degenerate frames: prediction instead of the partial solution
+  int reset_after_failures = 10;         // consecutive rejected frames after which the map restarts
+  bool save_map = false;                 // write map.pcd at the end of the run
+};
+
+/// The ICP loop (translated into SemanticICP setters by the pipeline).
+struct RegistrationSettings {
+  int max_iterations = 30;
+  double translation_epsilon = 1e-4;  // m; stop when the update is smaller
+  double rotation_epsilon = 1e-4;     // rad
+  double degeneracy_threshold = 1e-3; // relative eigenvalue below which a direction is unconstrained
+  int steps_per_iteration = 1;        // Gauss-Newton steps per correspondence search
+};
+
+struct OdometryConfig {
+  OdometrySettings odometry;
+  map::VoxelMapConfig map;  // [map] is parsed and validated by the map module itself
+  RegistrationSettings registration;
+};
+
+/// One documented key.
+struct ConfigKey {
+  std::string section;
+  std::string key;
+  std::string default_value;  // as written in an INI file
+  std::string range;          // human readable, e.g. "[0.01, 10]"
+  std::string doc;
+  [[nodiscard]] std::string name() const { return section + "." + key; }
+};
+
+/// Every key of the three sections this module owns, in documentation order.
+const std::vector<ConfigKey>& configKeys();
+
+/// Sections this module owns.
+const std::vector<std::string>& ownedSections();
+
+/// Parses and validates the owned sections of `doc`. Unknown keys (with a "did you mean" suggestion),
+/// bad numbers, out-of-range values and inconsistent combinations throw swicp::Error naming file:line.
+/// Unknown top-level sections are also rejected (the weighting sections [pipeline] and [stage.*] and
+/// [dataset] are left to their owners).
+OdometryConfig parseConfig(const IniDocument& doc);
+
+/// Applies "section.key=value". The section is the first dot-separated word, or "stage.<name>" for
+/// weighting stages; the rest is the key (it may contain dots: stage.class_weight.category.road=0.5).
+/// Throws swicp::Error when the text has no '=' or no section.
+void applyOverride(IniDocument& doc, const std::string& assignment);
+
+}  // namespace swicp::odometry

@@ -1,0 +1,64 @@
+#pragma once
+// What the pipeline reports about one frame, and the frames.csv writer (one row per frame, flushed
+// per row so an interrupted run leaves a parseable file).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Geometry>
+
+#include "swicp/core/label_map.hpp"
+
+namespace swicp::odometry {
+
+/// Why a frame's pose is the prediction instead of the registration result.
+enum class FallbackReason : std::uint8_t {
+  none,
+  too_few_points,           // registration subset below odometry.min_points (empty or tiny scan)
+  too_few_correspondences,  // below odometry.min_correspondences (incl. all weights zero)
+  low_inlier_ratio,         // correspondences / points below odometry.min_inlier_ratio
+  not_converged,            // only with odometry.require_convergence
+  degenerate,               // the weighted Hessian leaves a direction unconstrained
+  implausible_update,       // result too far from the prediction (jump / wrong place)
+  non_finite,               // NaN/Inf or non-rigid result
+  weight_error,             // the weight pipeline reported an error
+  registration_error,       // the registration threw
+};
+
+std::string_view fallbackReasonName(FallbackReason reason);
+
+struct FrameResult {
+  std::size_t frame = 0;
+  std::size_t points_in = 0;    // returns in the file
+  std::size_t points_used = 0;  // points handed to the registration
+  std::size_t correspondences = 0;
+  int iterations = 0;
+  std::array<double, kCategoryCount> category_weight_mass{};  // Σ final weight per scan-label category
+  double runtime_ms = 0.0;
+  bool fallback = false;
+  FallbackReason reason = FallbackReason::none;
+  bool degenerate = false;
+  bool map_reset = false;       // the map was restarted from this frame
+  double threshold = 0.0;       // correspondence distance used (m)
+  double rms_residual = 0.0;    // m
+  std::string detail;           // the registration's own failure message, when it gave one
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+};
+
+/// frames.csv: a header naming one weight column per category, then one flushed row per frame.
+class FramesCsvWriter {
+ public:
+  void open(const std::filesystem::path& file);
+  void append(const FrameResult& result);
+
+ private:
+  std::filesystem::path path_;
+  std::ofstream out_;
+};
+
+}  // namespace swicp::odometry

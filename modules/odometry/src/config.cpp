@@ -1,0 +1,229 @@
+#include "swicp/odometry/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <variant>
+
+#include "swicp/core/error.hpp"
+#include "swicp/core/label_map.hpp"
+
+namespace swicp::odometry {
+
+namespace {
+
+using Field = std::variant<double*, int*, bool*>;
+
+/// One key: where it lives in the aggregate and the range it must fall in.
+struct Binding {
+  const char* section;
+  const char* key;
+  double min;
+  double max;
+  const char* doc;
+  std::function<Field(OdometryConfig&)> field;
+};
+
+#define SWICP_FIELD(member) [](OdometryConfig& c) -> Field { return &c.member; }
+
+const std::vector<Binding>& bindings() {
+  static const std::vector<Binding> table = {
+      {"odometry", "min_range", 0.0, 50.0, "drop returns closer than this (m), e.g. the ego vehicle",
+       SWICP_FIELD(odometry.min_range)},
+      {"odometry", "max_range", 1.0, 1000.0, "drop returns farther than this (m)", SWICP_FIELD(odometry.max_range)},
+      {"odometry", "map_voxel_size", 0.01, 10.0, "voxel of the label-preserving subset inserted into the map (m)",
+       SWICP_FIELD(odometry.map_voxel_size)},
+      {"odometry", "registration_voxel_size", 0.01, 20.0,
+       "voxel of the coarser subset that is registered (m); >= map_voxel_size", SWICP_FIELD(odometry.registration_voxel_size)},
+      {"odometry", "deskew", 0, 1, "motion-compensate scans that have per-point times (constant velocity)",
+       SWICP_FIELD(odometry.deskew)},
+      {"odometry", "scan_period", 0.001, 10.0, "sweep duration (s) when the sequence has no times.txt",
+       SWICP_FIELD(odometry.scan_period)},
+      {"odometry", "deskew_reference", 0.0, 1.0,
+       "fraction of the sweep at which a frame's pose is defined (0 = first return, 0.5 = mid-sweep)",
+       SWICP_FIELD(odometry.deskew_reference)},
+      {"odometry", "initial_threshold", 0.05, 50.0, "correspondence distance before any model error is known (m)",
+       SWICP_FIELD(odometry.initial_threshold)},
+      {"odometry", "min_threshold", 0.01, 50.0, "lower clamp of the adaptive correspondence distance (m)",
+       SWICP_FIELD(odometry.min_threshold)},
+      {"odometry", "max_threshold", 0.01, 100.0, "upper clamp of the adaptive correspondence distance (m)",
+       SWICP_FIELD(odometry.max_threshold)},
+      {"odometry", "min_motion", 0.0, 10.0, "frames moving less (m) do not update the adaptive threshold",
+       SWICP_FIELD(odometry.min_motion)},
+      {"odometry", "min_points", 6, 1e7, "registration subsets smaller than this fall back to the prediction",
+       SWICP_FIELD(odometry.min_points)},
+      {"odometry", "min_correspondences", 6, 1e7, "fewer weighted correspondences fall back to the prediction",
+       SWICP_FIELD(odometry.min_correspondences)},
+      {"odometry", "min_inlier_ratio", 0.0, 1.0,
+       "correspondences / registered points below this fall back (scan from a different place)",
+       SWICP_FIELD(odometry.min_inlier_ratio)},
+      {"odometry", "max_correction_translation", 0.01, 100.0,
+       "a registration moving the pose farther than this from the prediction is rejected (m)",
+       SWICP_FIELD(odometry.max_correction_translation)},
+      {"odometry", "max_correction_rotation", 0.01, 180.0, "likewise for the rotation (degrees)",
+       SWICP_FIELD(odometry.max_correction_rotation)},
+      {"odometry", "require_convergence", 0, 1, "reject frames whose ICP hit max_iterations",
+       SWICP_FIELD(odometry.require_convergence)},
+      {"odometry", "degenerate_fallback", 0, 1,
+       "degenerate frames take the prediction; otherwise the solver's partial update (held directions) is kept",
+       SWICP_FIELD(odometry.degenerate_fallback)},
+      {"odometry", "reset_after_failures", 1, 1e6,
+       "after this many consecutive rejected frames the map restarts from the current scan",
+       SWICP_FIELD(odometry.reset_after_failures)},
+      {"odometry", "save_map", 0, 1, "write the final local map to OUT/map.pcd (same as --save-map)",
+       SWICP_FIELD(odometry.save_map)},
+      {"registration", "max_iterations", 1, 1000, "ICP iterations per frame", SWICP_FIELD(registration.max_iterations)},
+      {"registration", "translation_epsilon", 0.0, 1.0, "stop when the translation update is below this (m)",
+       SWICP_FIELD(registration.translation_epsilon)},
+      {"registration", "rotation_epsilon", 0.0, 1.0, "stop when the rotation update is below this (rad)",
+       SWICP_FIELD(registration.rotation_epsilon)},
+      {"registration", "degeneracy_threshold", 0.0, 1.0,
+       "Hessian eigenvalue / largest eigenvalue below which a direction counts as unconstrained",
+       SWICP_FIELD(registration.degeneracy_threshold)},
+      {"registration", "steps_per_iteration", 1, 20, "Gauss-Newton steps per correspondence search",
+       SWICP_FIELD(registration.steps_per_iteration)},
+  };
+  return table;
+}
+
+#undef SWICP_FIELD
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string defaultText(const Binding& b) {
+  OdometryConfig defaults;
+  const Field f = b.field(defaults);
+  if (const auto* d = std::get_if<double*>(&f)) return formatNumber(**d);
+  if (const auto* i = std::get_if<int*>(&f)) return std::to_string(**i);
+  return *std::get<bool*>(f) ? "true" : "false";
+}
+
+std::string rangeText(const Binding& b) {
+  OdometryConfig scratch;
+  if (std::holds_alternative<bool*>(b.field(scratch))) return "true|false";
+  return "[" + formatNumber(b.min) + ", " + formatNumber(b.max) + "]";
+}
+
+std::string where(const IniDocument& doc, const IniEntry& entry, const std::string& section) {
+  const std::string place = entry.line == 0 ? doc.path().string() + " (override)"
+                                            : doc.path().string() + ":" + std::to_string(entry.line);
+  return place + ": " + section + "." + entry.key;
+}
+
+void checkRange(double value, const Binding& b, const std::string& place) {
+  if (value < b.min || value > b.max) {
+    throw Error(place + " = " + formatNumber(value) + " is out of range " + rangeText(b));
+  }
+}
+
+void assign(const Binding& b, const IniEntry& entry, const std::string& place, OdometryConfig& config) {
+  const Field f = b.field(config);
+  if (auto* const* d = std::get_if<double*>(&f)) {
+    const double v = parseFiniteDouble(entry.value, place);
+    checkRange(v, b, place);
+    **d = v;
+  } else if (auto* const* i = std::get_if<int*>(&f)) {
+    const long v = parseInteger(entry.value, place);
+    checkRange(static_cast<double>(v), b, place);
+    **i = static_cast<int>(v);
+  } else {
+    *std::get<bool*>(f) = parseBool(entry.value, place);
+  }
+}
+
+std::vector<std::string> keysOf(const std::string& section) {
+  std::vector<std::string> keys;
+  for (const auto& b : bindings()) {
+    if (section == b.section) keys.emplace_back(b.key);
+  }
+  return keys;
+}
+
+void parseSection(const IniDocument& doc, const IniSection& section, OdometryConfig& config) {
+  const std::vector<std::string> known = keysOf(section.name);
+  for (const auto& entry : section.entries) {
+    const auto it = std::find_if(bindings().begin(), bindings().end(), [&](const Binding& b) {
+      return section.name == b.section && entry.key == b.key;
+    });
+    const std::string place = where(doc, entry, section.name);
+    if (it == bindings().end()) {
+      const std::string guess = closestMatch(entry.key, known);
+      throw Error(place + ": unknown key" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+    }
+    assign(*it, entry, place, config);
+  }
+}
+
+void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
+  static const std::vector<std::string> known = {"", "dataset", "odometry", "map", "registration", "pipeline"};
+  if (std::find(known.begin(), known.end(), section.name) != known.end()) return;
+  if (section.name.rfind("stage.", 0) == 0) return;
+  const std::string guess = closestMatch(section.name, {"dataset", "odometry", "map", "registration", "pipeline"});
+  const std::string place =
+      section.line == 0 ? doc.path().string() + " (override)" : doc.path().string() + ":" + std::to_string(section.line);
+  throw Error(place + ": unknown section [" + section.name + "]" +
+              (guess.empty() ? "" : " (did you mean [" + guess + "]?)"));
+}
+
+void checkConsistency(const IniDocument& doc, const OdometryConfig& c) {
+  const auto bad = [&](const std::string& message) { throw Error(doc.path().string() + ": " + message); };
+  if (c.odometry.min_range >= c.odometry.max_range) bad("odometry.min_range must be below odometry.max_range");
+  if (c.odometry.registration_voxel_size < c.odometry.map_voxel_size) {
+    bad("odometry.registration_voxel_size must be >= odometry.map_voxel_size");
+  }
+  if (c.odometry.min_threshold > c.odometry.max_threshold) bad("odometry.min_threshold must be <= odometry.max_threshold");
+}
+
+}  // namespace
+
+const std::vector<std::string>& ownedSections() {
+  static const std::vector<std::string> sections = {"odometry", "map", "registration"};
+  return sections;
+}
+
+const std::vector<ConfigKey>& configKeys() {
+  static const std::vector<ConfigKey> keys = [] {
+    std::vector<ConfigKey> out;
+    for (const auto& b : bindings()) {
+      if (std::string(b.section) == "odometry") out.push_back({b.section, b.key, defaultText(b), rangeText(b), b.doc});
+    }
+    for (const auto& k : map::VoxelMapConfig::keys()) {
+      out.push_back({"map", k.name, k.default_value, "see map module", k.description});
+    }
+    for (const auto& b : bindings()) {
+      if (std::string(b.section) == "registration") out.push_back({b.section, b.key, defaultText(b), rangeText(b), b.doc});
+    }
+    return out;
+  }();
+  return keys;
+}
+
+OdometryConfig parseConfig(const IniDocument& doc) {
+  OdometryConfig config;
+  for (const auto& section : doc.sections()) {
+    checkUnknownSection(doc, section);
+    if (section.name == "odometry" || section.name == "registration") parseSection(doc, section, config);
+  }
+  config.map = map::VoxelMapConfig::fromIni(doc, "map");
+  checkConsistency(doc, config);
+  return config;
+}
+
+void applyOverride(IniDocument& doc, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string name = trim(assignment.substr(0, eq));
+  // Sections never contain dots except [stage.<name>]; keys may (class_weight's category.vehicle).
+  const bool stage = name.rfind("stage.", 0) == 0;
+  const auto dot = name.find('.', stage ? 6 : 0);
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == name.size()) {
+    throw Error("--set '" + assignment + "': expected section.key=value (e.g. odometry.max_range=80)");
+  }
+  doc.set(name.substr(0, dot), name.substr(dot + 1), trim(assignment.substr(eq + 1)));
+}
+
+}  // namespace swicp::odometry

@@ -1,0 +1,50 @@
+#include "swicp/odometry/frame_result.hpp"
+
+#include <cmath>
+#include <iomanip>
+
+#include "swicp/core/error.hpp"
+
+namespace swicp::odometry {
+
+std::string_view fallbackReasonName(FallbackReason reason) {
+  switch (reason) {
+    case FallbackReason::none: return "";
+    case FallbackReason::too_few_points: return "too_few_points";
+    case FallbackReason::too_few_correspondences: return "too_few_correspondences";
+    case FallbackReason::low_inlier_ratio: return "low_inlier_ratio";
+    case FallbackReason::not_converged: return "not_converged";
+    case FallbackReason::degenerate: return "degenerate";
+    case FallbackReason::implausible_update: return "implausible_update";
+    case FallbackReason::non_finite: return "non_finite";
+    case FallbackReason::weight_error: return "weight_error";
+    case FallbackReason::registration_error: return "registration_error";
+  }
+  return "unknown";
+}
+
+void FramesCsvWriter::open(const std::filesystem::path& file) {
+  path_ = file;
+  out_.open(file, std::ios::out | std::ios::trunc);
+  if (!out_) fail(file, "cannot open for writing");
+  out_ << "frame,points_in,points_used,correspondences,iterations";
+  for (const auto name : kCategoryNames) out_ << ",weight_" << name;
+  out_ << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m\n";
+  out_.flush();
+  if (!out_) fail(file, "write failed (disk full?)");
+}
+
+void FramesCsvWriter::append(const FrameResult& r) {
+  const auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  out_ << r.frame << ',' << r.points_in << ',' << r.points_used << ',' << r.correspondences << ',' << r.iterations;
+  out_ << std::setprecision(6);
+  for (const double mass : r.category_weight_mass) out_ << ',' << finite(mass);
+  out_ << ',' << std::fixed << std::setprecision(3) << finite(r.runtime_ms) << std::defaultfloat << ','
+       << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
+       << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
+       << finite(r.rms_residual) << '\n';
+  out_.flush();
+  if (!out_) fail(path_, "write failed (disk full?)");
+}
+
+}  // namespace swicp::odometry

@@ -1,0 +1,48 @@
+#include "swicp/odometry/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swicp::odometry {
+
+CorrectionSize correctionSize(const Eigen::Isometry3d& delta) {
+  const double cos_angle = std::clamp((delta.rotation().trace() - 1.0) / 2.0, -1.0, 1.0);
+  return {delta.translation().norm(), std::acos(cos_angle)};
+}
+
+bool isValidPose(const Eigen::Isometry3d& pose) {
+  if (!pose.matrix().allFinite()) return false;
+  const Eigen::Matrix3d r = pose.linear();
+  return (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && std::abs(r.determinant() - 1.0) < 1e-6;
+}
+
+void ConstantVelocityModel::update(const Eigen::Isometry3d& previous_pose, const Eigen::Isometry3d& current_pose) {
+  motion_ = previous_pose.inverse() * current_pose;
+}
+
+AdaptiveThreshold::AdaptiveThreshold(double initial, double min_threshold, double max_threshold, double min_motion,
+                                     double max_range)
+    : initial_(initial), min_threshold_(min_threshold), max_threshold_(max_threshold), min_motion_(min_motion),
+      max_range_(max_range) {}
+
+double AdaptiveThreshold::value() const {
+  if (samples_ == 0) return std::clamp(initial_, min_threshold_, max_threshold_);
+  const double sigma = std::sqrt(sum_squared_ / static_cast<double>(samples_));
+  return std::clamp(3.0 * sigma, min_threshold_, max_threshold_);
+}
+
+void AdaptiveThreshold::update(const Eigen::Isometry3d& correction, const Eigen::Isometry3d& motion) {
+  if (motion.translation().norm() < min_motion_) return;
+  const CorrectionSize size = correctionSize(correction);
+  const double deviation = 2.0 * max_range_ * std::sin(size.rotation / 2.0) + size.translation;
+  if (!std::isfinite(deviation)) return;
+  sum_squared_ += deviation * deviation;
+  ++samples_;
+}
+
+void AdaptiveThreshold::reset() {
+  sum_squared_ = 0.0;
+  samples_ = 0;
+}
+
+}  // namespace swicp::odometry

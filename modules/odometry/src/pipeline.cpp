@@ -1,0 +1,206 @@
+#include "swicp/odometry/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <numbers>
+
+
+namespace swicp::odometry {
+
+namespace {
+
+bool insertsOnFallback(FallbackReason reason) {
+  // A degenerate scan is consistent with the map, only under-constrained: it keeps the map alive in a
+  // corridor. Every other rejection may come from a scan of a different place and must not pollute it.
+  return reason == FallbackReason::degenerate;
+}
+
+FallbackReason classifyFailure(const RegistrationReport& report, std::size_t min_correspondences) {
+  if (!report.weight_error.empty()) return FallbackReason::weight_error;
+  if (report.correspondences < min_correspondences) return FallbackReason::too_few_correspondences;
+  return FallbackReason::registration_error;
+}
+
+}  // namespace
+
+OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<WeightPipeline> weights,
+                                   unsigned threads)
+    : config_(config),
+      weights_(std::move(weights)),
+      map_(std::make_shared<map::VoxelMap>(config.map)),
+      threshold_(config.odometry.initial_threshold, config.odometry.min_threshold, config.odometry.max_threshold,
+                 config.odometry.min_motion, config.odometry.max_range),
+      frame_period_(config.odometry.scan_period) {
+  const auto& r = config_.registration;
+  icp_.setTargetMap(map_);
+  icp_.setNumberOfThreads(threads == 0 ? 1 : threads);
+  icp_.setMaximumIterations(r.max_iterations);
+  icp_.setConvergenceTolerances(r.translation_epsilon, r.rotation_epsilon);
+  icp_.setDegeneracyThreshold(r.degeneracy_threshold);
+  icp_.setStepsPerIteration(r.steps_per_iteration);
+  // The pipeline applies its own (configurable) minimum; let the registration run down to 6 (a 6-DoF solve).
+  icp_.setMinimumCorrespondences(6);
+  if (weights_) {
+    icp_.setWeightFunction([this](const swicp_weight_batch& batch, float* out, std::string& error) {
+      return weights_->compute(batch, out, error);
+    });
+  }
+}
+
+OdometryPipeline::~OdometryPipeline() = default;
+
+void OdometryPipeline::setInitialPose(const Eigen::Isometry3d& pose) { pose_ = pose; }
+
+void OdometryPipeline::setWeightFunction(SemanticICP<ScanPoint>::WeightFunction function) {
+  weights_.reset();
+  icp_.setWeightFunction(std::move(function));
+}
+
+void OdometryPipeline::setFramePeriod(double seconds) {
+  if (std::isfinite(seconds) && seconds > 0.0) frame_period_ = seconds;
+}
+
+OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
+                                                       const Eigen::Isometry3d& predicted_motion) const {
+  const auto& o = config_.odometry;
+  Cloud cropped = cropRange(scan, o.min_range, o.max_range);
+  if (o.deskew && started_ && hasPointTimes(cropped)) {
+    cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
+  }
+  Subsets subsets;
+  subsets.map_points = voxelDownsample(cropped, o.map_voxel_size);
+  subsets.source = voxelDownsample(subsets.map_points, o.registration_voxel_size);
+  return subsets;
+}
+
+FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
+  const auto start = std::chrono::steady_clock::now();
+  FrameResult result;
+  result.frame = frame;
+  result.points_in = scan.size();
+  const Eigen::Isometry3d predicted_motion = velocity_.predictedMotion();
+  const Eigen::Isometry3d prediction = pose_ * predicted_motion;
+  const Subsets subsets = preprocess(scan, predicted_motion);
+  result.points_used = subsets.source.size();
+  result.threshold = threshold_.value();
+
+  Registration outcome;
+  outcome.pose = started_ ? prediction : pose_;
+  bool registered = false;
+  if (subsets.source.size() < static_cast<std::size_t>(config_.odometry.min_points)) {
+    outcome.reason = FallbackReason::too_few_points;
+  } else if (!map_->empty()) {
+    outcome = registerScan(subsets.source, prediction, frame, result);
+    registered = outcome.reason == FallbackReason::none;
+  }  // else: the first usable frame defines the map
+
+  const Eigen::Isometry3d previous = pose_;
+  result.fallback = outcome.reason != FallbackReason::none;
+  result.reason = outcome.reason;
+  if (!result.fallback) {
+    if (registered) accept(outcome.pose, prediction);
+    pose_ = outcome.pose;
+    consecutive_failures_ = 0;
+    updateMap(subsets.map_points, pose_, frame);
+  } else {
+    pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
+    ++consecutive_failures_;
+    const bool enough_points = subsets.source.size() >= static_cast<std::size_t>(config_.odometry.min_points);
+    if (consecutive_failures_ >= config_.odometry.reset_after_failures && enough_points) {
+      resetMap();
+      result.map_reset = true;
+      updateMap(subsets.map_points, pose_, frame);
+    } else if (insertsOnFallback(outcome.reason)) {
+      updateMap(subsets.map_points, pose_, frame);
+    }
+  }
+  if (!isValidPose(pose_)) pose_ = previous;  // unreachable by construction; the last line of defence
+  started_ = true;
+  result.pose = pose_;
+  result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& source, const Eigen::Isometry3d& prediction,
+                                                              std::size_t frame, FrameResult& result) {
+  Registration outcome;
+  outcome.pose = prediction;
+  Cloud aligned;
+  try {
+    icp_.setInputSource(std::make_shared<Cloud>(source));
+    icp_.setMaxCorrespondenceDistance(threshold_.value());
+    icp_.setFrameIndex(frame);
+    icp_.align(aligned, prediction.matrix().cast<float>());
+  } catch (const std::exception& e) {
+    result.detail = e.what();
+    outcome.reason = FallbackReason::registration_error;
+    return outcome;
+  }
+  const RegistrationReport& report = icp_.report();
+  result.iterations = report.iterations;
+  result.correspondences = report.correspondences;
+  result.degenerate = report.degenerate;
+  result.rms_residual = std::isfinite(report.rms_residual) ? report.rms_residual : 0.0;
+  if (weights_) result.category_weight_mass = weights_->lastCategoryMass();
+
+  Eigen::Isometry3d registered(icp_.getFinalTransformation().cast<double>());
+  if (!report.failure.empty() || !report.weight_error.empty()) {
+    result.detail = report.weight_error.empty() ? report.failure : report.weight_error;
+    outcome.reason = classifyFailure(report, static_cast<std::size_t>(config_.odometry.min_correspondences));
+    return outcome;
+  }
+  if (!isValidPose(registered)) {
+    outcome.reason = FallbackReason::non_finite;
+    return outcome;
+  }
+  // Float registration output: re-orthonormalise the rotation before chaining in double.
+  registered.linear() = Eigen::Quaterniond(registered.rotation()).normalized().toRotationMatrix();
+  outcome.reason = check(registered, prediction, source.size(), result);
+  if (outcome.reason == FallbackReason::none) outcome.pose = registered;
+  return outcome;
+}
+
+FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
+                                       std::size_t source_size, const FrameResult& result) const {
+  const auto& o = config_.odometry;
+  if (result.correspondences < static_cast<std::size_t>(o.min_correspondences)) {
+    return FallbackReason::too_few_correspondences;
+  }
+  if (static_cast<double>(result.correspondences) < o.min_inlier_ratio * static_cast<double>(source_size)) {
+    return FallbackReason::low_inlier_ratio;
+  }
+  if (o.require_convergence && !icp_.hasConverged()) return FallbackReason::not_converged;
+  const CorrectionSize correction = correctionSize(prediction.inverse() * registered);
+  if (correction.translation > o.max_correction_translation ||
+      correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0) {
+    return FallbackReason::implausible_update;
+  }
+  if (result.degenerate && o.degenerate_fallback) return FallbackReason::degenerate;
+  return FallbackReason::none;
+}
+
+void OdometryPipeline::accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction) {
+  threshold_.update(prediction.inverse() * registered, pose_.inverse() * registered);
+  velocity_.update(pose_, registered);
+}
+
+void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3d& pose, std::size_t frame) {
+  if (map_points.empty()) return;
+  Cloud world = map_points;  // labels, probabilities and times travel along
+  for (auto& p : world) {
+    const Eigen::Vector3d w = pose * Eigen::Vector3d(p.x, p.y, p.z);
+    p.x = static_cast<float>(w.x());
+    p.y = static_cast<float>(w.y());
+    p.z = static_cast<float>(w.z());
+  }
+  map_->insert(world, static_cast<std::uint32_t>(frame));
+  map_->removeFarFrom(pose.translation());
+}
+
+void OdometryPipeline::resetMap() {
+  map_->clear();
+  threshold_.reset();
+}
+
+}  // namespace swicp::odometry

@@ -1,0 +1,6 @@
+set(_tests test_config.cpp test_preprocess.cpp test_motion.cpp test_frames_csv.cpp)
+get_property(_odometry_full GLOBAL PROPERTY SWICP_ODOMETRY_FULL)
+if(_odometry_full)
+  list(APPEND _tests test_pipeline.cpp test_runner.cpp)
+endif()
+swicp_add_test(test_odometry SOURCES ${_tests} LIBS swicp::odometry)

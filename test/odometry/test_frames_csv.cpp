@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "swicp/core/error.hpp"
+#include "swicp/core/ini.hpp"
+#include "swicp/odometry/frame_result.hpp"
+
+namespace {
+
+std::vector<std::string> linesOf(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
+  const auto file = std::filesystem::temp_directory_path() / "swicp_test_frames.csv";
+  swicp::odometry::FramesCsvWriter writer;
+  writer.open(file);
+  swicp::odometry::FrameResult r;
+  r.frame = 7;
+  r.points_in = 100;
+  r.points_used = 50;
+  r.correspondences = 40;
+  r.iterations = 3;
+  r.category_weight_mass[0] = 12.5;
+  r.fallback = true;
+  r.reason = swicp::odometry::FallbackReason::degenerate;
+  r.degenerate = true;
+  writer.append(r);
+  const auto lines = linesOf(file);  // readable while the writer is still open: rows are flushed
+  ASSERT_EQ(lines.size(), 2U);
+  const auto header = swicp::splitList(lines[0]);
+  const auto row = swicp::splitList(lines[1]);
+  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 7U);
+  EXPECT_EQ(header[5], "weight_structure");
+  EXPECT_EQ(header[5 + swicp::kCategoryCount - 1], "weight_void");
+  ASSERT_EQ(row.size(), header.size());
+  EXPECT_EQ(row[0], "7");
+  EXPECT_EQ(row[5], "12.5");
+  EXPECT_EQ(row[5 + swicp::kCategoryCount + 1], "1");
+  EXPECT_EQ(row[5 + swicp::kCategoryCount + 2], "degenerate");
+  std::filesystem::remove(file);
+}
+
+TEST(FramesCsv, UnwritableFolderIsAnError) {
+  swicp::odometry::FramesCsvWriter writer;
+  EXPECT_THROW(writer.open("/nonexistent_dir_swicp/frames.csv"), swicp::Error);
+}
+
+}  // namespace

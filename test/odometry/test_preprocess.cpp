@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "swicp/odometry/preprocess.hpp"
+
+namespace {
+
+using swicp::ScanPoint;
+using swicp::odometry::Cloud;
+
+Cloud cloudOf(std::initializer_list<ScanPoint> points) {
+  Cloud c;
+  for (const auto& p : points) c.push_back(p);
+  return c;
+}
+
+TEST(CropRange, KeepsBandAndDropsNonFinite) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Cloud in = cloudOf({{0.5F, 0, 0, 0, 10}, {3, 4, 0, 0, 40}, {0, 0, 150, 0, 50}, {nan, 1, 1}, {10, 0, 0, 0, 70, 0.3F}});
+  const Cloud out = swicp::odometry::cropRange(in, 1.0, 100.0);
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_EQ(out[0].label, 40U);
+  EXPECT_EQ(out[1].label, 70U);
+  EXPECT_FLOAT_EQ(out[1].probability, 0.3F);
+  EXPECT_EQ(out.width, 2U);
+  EXPECT_TRUE(out.is_dense);
+}
+
+TEST(VoxelDownsample, KeepsFirstPointPerVoxelWithItsLabel) {
+  // Two points in voxel (0,0,0), one in (1,0,0), one in (-1,0,0) for voxel 1 m.
+  const Cloud in = cloudOf({{0.2F, 0.2F, 0.2F, 0, 40, 0.9F}, {0.8F, 0.1F, 0.5F, 0, 10, 0.5F},
+                            {1.5F, 0.5F, 0.5F, 0, 50}, {-0.1F, 0.5F, 0.5F, 0, 70}});
+  const Cloud out = swicp::odometry::voxelDownsample(in, 1.0);
+  ASSERT_EQ(out.size(), 3U);
+  EXPECT_EQ(out[0].label, 40U);
+  EXPECT_FLOAT_EQ(out[0].probability, 0.9F);
+  EXPECT_EQ(out[1].label, 50U);
+  EXPECT_EQ(out[2].label, 70U);
+}
+
+TEST(VoxelDownsample, IsDeterministicAndBoundedByVoxelCount) {
+  Cloud in;
+  for (int i = 0; i < 10000; ++i) {
+    const float a = static_cast<float>(i) * 0.01F;
+    in.push_back(ScanPoint(10.0F * std::cos(a), 10.0F * std::sin(a), 0.001F * static_cast<float>(i % 7),
+                           0, static_cast<std::uint32_t>(i)));
+  }
+  const Cloud a = swicp::odometry::voxelDownsample(in, 0.5);
+  const Cloud b = swicp::odometry::voxelDownsample(in, 0.5);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].label, b[i].label);
+  // A 10 m circle crosses at most ~ 2·π·10 / 0.5 · 2 cells; far fewer than the input.
+  EXPECT_LT(a.size(), 300U);
+  EXPECT_GT(a.size(), 100U);
+}
+
+TEST(Deskew, UndoesConstantVelocityMotion) {
+  // Sensor translates 1 m along x per 0.1 s frame and yaws 0.1 rad. A static world point w seen at
+  // time t appears at p = T(t)^-1 w; deskewing to t = 0 must give back T(0)^-1 w = w.
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.translate(Eigen::Vector3d(1.0, 0.0, 0.0));
+  motion.rotate(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()));
+  Cloud scan;
+  const Eigen::Vector3d world(10.0, 5.0, 1.0);
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.01 * k;
+    const double s = t / 0.1;
+    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+    at.translate(s * motion.translation());
+    at.rotate(Eigen::AngleAxisd(0.1 * s, Eigen::Vector3d::UnitZ()));
+    const Eigen::Vector3d p = at.inverse() * world;
+    ScanPoint point(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    point.time = static_cast<float>(t);
+    scan.push_back(point);
+  }
+  ASSERT_TRUE(swicp::odometry::hasPointTimes(scan));
+  const Cloud out = swicp::odometry::deskew(scan, motion, 0.1, 0.0);
+  for (const auto& p : out) {
+    // Pure yaw about z commutes with this motion's screw only approximately; 1 cm is the float + model bound.
+    EXPECT_NEAR(p.x, world.x(), 0.05);
+    EXPECT_NEAR(p.y, world.y(), 0.05);
+    EXPECT_NEAR(p.z, world.z(), 1e-4);
+  }
+}
+
+TEST(Deskew, NoTimesMeansNoChange) {
+  const Cloud in = cloudOf({{1, 2, 3}, {4, 5, 6}});
+  EXPECT_FALSE(swicp::odometry::hasPointTimes(in));
+}
+
+}  // namespace

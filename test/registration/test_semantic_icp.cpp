@@ -116,6 +116,42 @@ TEST(SemanticIcp, PlaneOnlySceneIsDegenerateAndHoldsInPlaneMotion) {
   EXPECT_NEAR(std::atan2(heading.y(), heading.x()), 0.0, 1e-6);
 }
 
+// With the projection switched off the singular plane system goes through LDLT's fallback (the
+// minimum-norm step): still finite, still on the plane.
+TEST(SemanticIcp, PlaneOnlySceneWithoutProjectionStaysFinite) {
+  MapCloud plane;
+  addRectangle(plane, {-20, -20, 0}, Eigen::Vector3d::UnitX(), 40, Eigen::Vector3d::UnitY(), 40, 0.5, 40);
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.3, 0.2, 0.25);
+  SemanticICP<> icp;
+  icp.setDegeneracyThreshold(0.0);
+  icp.setMaxCorrespondenceDistance(2.0);
+  icp.setInputTarget(std::make_shared<MapCloud>(plane));
+  const AlignResult r = alignTo(icp, sourceFrom(plane, truth, 3));
+  ASSERT_TRUE(r.pose.matrix().allFinite());
+  EXPECT_NEAR(r.pose.translation().z(), 0.25, 1e-4);
+  EXPECT_LT(r.pose.translation().head<2>().norm(), 0.5);  // no blow-up along the free directions
+  EXPECT_LT(r.report.eigenvalues(2), 1e-9 * r.report.eigenvalues(5));  // three null directions reported
+}
+
+// Switching targets: a VoxelMap, then a plain cloud, on the same object.
+TEST(SemanticIcp, SwitchesFromMapToCloudTarget) {
+  const MapCloud scene = roomScene();
+  auto map = std::make_shared<map::VoxelMap>();
+  map->insert(sourceFrom(scene, Eigen::Isometry3d::Identity(), 1), 0);
+  std::mt19937 rng(40);
+  const Eigen::Isometry3d truth = randomMotion(rng, 3.0, 0.5);
+  SemanticICP<> icp;
+  icp.setMaxCorrespondenceDistance(2.0);
+  icp.setTargetMap(map);
+  EXPECT_EQ(icp.targetMap(), map);
+  icp.setInputTarget(std::make_shared<MapCloud>(scene));
+  EXPECT_EQ(icp.targetMap(), nullptr);
+  const AlignResult r = alignTo(icp, sourceFrom(scene, truth, 3));
+  ASSERT_TRUE(r.converged) << r.report.failure;
+  EXPECT_LT((r.pose.translation() - truth.translation()).norm(), 1e-4);
+}
+
 // Outliers weighted 0 by the weight function drop out before estimation: the result is bit-identical
 // to the run without them. Weighted 1, the same outliers do change it.
 TEST(SemanticIcp, ZeroWeightOutliersHaveNoInfluence) {

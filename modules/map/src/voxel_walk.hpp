@@ -16,6 +16,16 @@ namespace swicp::map::detail {
 
 using Offset = std::array<int, 3>;
 
+/// Squared lower bound, in voxel units, of the distance between a point in voxel 0 and voxel o.
+inline int lowerBoundCells(const Offset& o) {
+  int sum = 0;
+  for (const int c : o) {
+    const int gap = std::max(0, std::abs(c) - 1);
+    sum += gap * gap;
+  }
+  return sum;
+}
+
 inline std::vector<Offset> makeOffsets(int ring) {
   std::vector<Offset> offsets;
   for (int x = -ring; x <= ring; ++x) {
@@ -23,8 +33,12 @@ inline std::vector<Offset> makeOffsets(int ring) {
       for (int z = -ring; z <= ring; ++z) offsets.push_back({x, y, z});
     }
   }
-  // Closest voxels first, so that a shrinking bound prunes as early as possible.
+  // Sorted by the lower bound of the distance from any query in the centre voxel to the offset voxel
+  // (then by closeness), so the walk can stop at the first offset beyond the current bound.
   std::stable_sort(offsets.begin(), offsets.end(), [](const Offset& a, const Offset& b) {
+    const int la = lowerBoundCells(a);
+    const int lb = lowerBoundCells(b);
+    if (la != lb) return la < lb;
     return a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
   });
   return offsets;
@@ -75,7 +89,9 @@ void forVoxelsNear(const Table& table, float voxel_size, float inverse_voxel_siz
   std::vector<Offset> uncached;
   if (ring > kCachedRings) uncached = makeOffsets(ring);
   const std::vector<Offset>& offsets = ring > kCachedRings ? uncached : cachedOffsets(ring);
+  const float cell_sq = voxel_size * voxel_size * (1.0F - 1e-3F);  // margin as in boxGapSq
   for (const Offset& o : offsets) {
+    if (static_cast<float>(lowerBoundCells(o)) * cell_sq > *bound_sq) break;  // all later ones are farther
     const VoxelKey k{center.x + o[0], center.y + o[1], center.z + o[2]};
     const float gap = boxGapSq(k, voxel_size, q);
     if (gap > *bound_sq) continue;

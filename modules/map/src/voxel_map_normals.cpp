@@ -6,6 +6,7 @@
 // Too few neighbours, or no distinct plane (planarity below kMinPlanarity), give normal 0, planarity 0.
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include <Eigen/Eigenvalues>
 
@@ -53,19 +54,24 @@ std::size_t VoxelMap::recomputeDirtyNormals() {
   for (const std::uint32_t index : dirty_) order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
   std::sort(order.begin(), order.end());
   for (std::size_t i = 0; i < order.size(); ++i) dirty_[i] = order[i].second;
-  const auto count_signed = static_cast<std::ptrdiff_t>(dirty_.size());
   // Each estimate reads positions and writes only its own point, so any split gives the same result.
-  const int threads = dirty_.size() >= 512 ? static_cast<int>(threads_) : 1;
-#pragma omp parallel num_threads(threads)
-  {
+  // Plain threads over contiguous chunks: a join sleeps, whereas OpenMP's spinning barrier doubled the
+  // wall time on a loaded machine (see docs/performance.md, Registration).
+  const auto work = [this](std::size_t begin, std::size_t end) {
     std::vector<Candidate> scratch;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < count_signed; ++i) {
-      const std::uint32_t index = dirty_[static_cast<std::size_t>(i)];
-      estimateNormal(index, scratch);
-      is_dirty_[index] = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      estimateNormal(dirty_[i], scratch);
+      is_dirty_[dirty_[i]] = 0;
     }
+  };
+  const std::size_t chunks = dirty_.size() >= 1024 ? threads_ : 1;
+  const std::size_t per_chunk = (dirty_.size() + chunks - 1) / chunks;
+  std::vector<std::thread> helpers;
+  for (std::size_t c = 1; c < chunks; ++c) {
+    helpers.emplace_back(work, std::min(dirty_.size(), c * per_chunk), std::min(dirty_.size(), (c + 1) * per_chunk));
   }
+  work(0, std::min(dirty_.size(), per_chunk));
+  for (auto& t : helpers) t.join();
   for (const std::uint32_t index : dirty_) refreshVoxelBound((*cloud_)[index].getVector3fMap());
   const std::size_t count = dirty_.size();
   normals_computed_ += count;

@@ -51,8 +51,8 @@ class VoxelMap {
 
   [[nodiscard]] const VoxelMapConfig& config() const { return config_; }
 
-  /// Threads used to re-estimate normals inside insert()/removeFarFrom() (default 1; results do not
-  /// depend on it). Queries are not affected: callers parallelise those themselves.
+  /// Threads (std::thread chunks) used to re-estimate normals inside insert()/removeFarFrom()
+  /// (default 1; results do not depend on it). Queries are not affected: callers parallelise those themselves.
   void setThreads(std::size_t threads) { threads_ = threads == 0 ? 1 : threads; }
   [[nodiscard]] std::size_t threads() const { return threads_; }
 
@@ -87,7 +87,7 @@ class VoxelMap {
                     float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const;
 
   /// A KD-tree over a snapshot of points() (same indices), built on first use after each mutation;
-  /// thread-safe. Rebuilding costs far more than a voxel query saves (docs/performance.md): prefer nearest().
+  /// thread-safe; nullptr while the map is empty. Rebuilding costs far more than a voxel query saves (docs/performance.md): prefer nearest().
   [[nodiscard]] std::shared_ptr<const KdTree> kdtree() const;
 
   /// The map sorted by voxel (x, y, z), then insertion order within a voxel: equal for equal inserts.

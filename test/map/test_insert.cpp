@@ -73,9 +73,12 @@ TEST(VoxelMapInsert, NonFinitePointsAreRejected) {
   Scan scan = single(std::nanf(""), 0.0F, 0.0F);
   scan.push_back(ScanPoint(1.0F, std::numeric_limits<float>::infinity(), 0.0F));
   scan.push_back(ScanPoint(1.0F, 1.0F, 1.0F));
+  scan.push_back(ScanPoint(3e9F, 0.0F, 0.0F));  // its voxel index would overflow int32
   const InsertStats s = map.insert(scan, 0);
-  EXPECT_EQ(s.rejected_invalid, 2U);
+  EXPECT_EQ(s.rejected_invalid, 3U);
   EXPECT_EQ(map.size(), 1U);
+  EXPECT_EQ(map.nearest(Eigen::Vector3f(3e9F, 0.0F, 0.0F), 1e10F, nullptr), -1);
+  EXPECT_EQ(map.nearest(Eigen::Vector3f(1.0F, 1.0F, 1.0F), 1e30F, nullptr), 0);
 }
 
 TEST(VoxelMapInsert, ObservationsCountFramesNotHits) {

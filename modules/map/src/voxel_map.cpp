@@ -21,7 +21,7 @@ InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std
   const auto spacing_sq = static_cast<float>(config_.min_spacing * config_.min_spacing);
   for (const ScanPoint& p : world_points.points) {
     const Eigen::Vector3f position(p.x, p.y, p.z);
-    if (!position.allFinite()) {
+    if (!position.allFinite() || position.cwiseAbs().maxCoeff() > kMaxCoordinate) {
       ++stats.rejected_invalid;
       continue;
     }

@@ -12,6 +12,9 @@ namespace swicp::map {
 
 int VoxelMap::nearest(const Eigen::Vector3f& q, float max_dist, float* sq_dist) const {
   if (!q.allFinite() || !std::isfinite(max_dist) || max_dist < 0.0F || voxels_.empty()) return -1;
+  // Far outside the storable range nothing can be near, and the voxel index would overflow.
+  if (q.cwiseAbs().maxCoeff() > 2.0F * kMaxCoordinate) return -1;
+  max_dist = std::min(max_dist, 4.0F * kMaxCoordinate);
   return nearestWithin(q, max_dist * max_dist, sq_dist);
 }
 

@@ -34,7 +34,7 @@ struct InsertStats {
   std::size_t reobserved = 0;          // map points whose observation count went up
   std::size_t rejected_spacing = 0;    // scan points within min_spacing of a map point
   std::size_t rejected_full = 0;       // scan points whose voxel was full
-  std::size_t rejected_invalid = 0;    // non-finite scan points
+  std::size_t rejected_invalid = 0;    // non-finite scan points, or beyond ±kMaxCoordinate
   std::size_t normals_recomputed = 0;  // points whose normal was re-estimated
 };
 
@@ -42,6 +42,8 @@ class VoxelMap {
  public:
   using Cloud = pcl::PointCloud<MapPoint>;
   using KdTree = pcl::KdTreeFLANN<MapPoint>;
+  /// World coordinates beyond ±1000 km are rejected: their voxel indices would overflow int32.
+  static constexpr float kMaxCoordinate = 1e6F;
 
   /// Throws swicp::Error when the config is invalid.
   explicit VoxelMap(const VoxelMapConfig& config = {});

@@ -1,15 +1,49 @@
 // swicp_simulate: writes a synthetic labelled LiDAR sequence (see docs/simulator.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <vector>
 #include <iostream>
 #include <string>
 
 #include <boost/program_options.hpp>
 
 #include "swicp/core/error.hpp"
+#include "swicp/core/label_map.hpp"
 #include "swicp/sim/simulator.hpp"
 
 namespace po = boost::program_options;
+
+namespace {
+
+void writeClassStats(const std::string& path, const swicp::sim::SimSummary& summary, const std::string& scenario) {
+  const swicp::LabelMap labels = swicp::LabelMap::builtin(scenario == "offroad" ? "rellis3d" : "semantickitti");
+  std::ofstream out(path);
+  if (!out) swicp::fail(path, "--class-stats: cannot open for writing");
+  out << "id,name,points,percent\n";
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> rows;
+  std::uint64_t total = 0;
+  for (const auto& [id, n] : summary.gt_counts) {
+    rows.emplace_back(n, id);
+    total += n;
+  }
+  // No-returns of organised sensors are "void" points in the files, as in RELLIS-3D.
+  const std::uint64_t voids = summary.points - summary.labelled;
+  if (voids > 0) {
+    auto it = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.second == 0; });
+    if (it == rows.end()) rows.emplace_back(voids, 0);
+    else it->first += voids;
+    total += voids;
+  }
+  std::sort(rows.rbegin(), rows.rend());
+  for (const auto& [n, id] : rows) {
+    const swicp::ClassInfo* info = labels.byId(id);
+    out << id << ',' << (info != nullptr ? info->name : "?") << ',' << n << ',' << 100.0 * static_cast<double>(n) / static_cast<double>(total) << '\n';
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   po::options_description desc(
@@ -23,6 +57,7 @@ int main(int argc, char** argv) {
   std::string render;
   std::string confusion;
   long render_frame = 0;
+  std::string class_stats;
   desc.add_options()("help,h", "this help")                                                          //
       ("scenario", po::value(&opt.scenario)->required(), "urban | urban-dynamic | highway | offroad")  //
       ("frames", po::value(&frames)->required(), "number of scans (10 Hz)")                            //
@@ -34,7 +69,8 @@ int main(int argc, char** argv) {
       ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")       //
       ("trajectory", po::value(&trajectory), "follow these KITTI camera-frame poses (first --frames)")  //
       ("render", po::value(&render), "top-down picture of one scan (.png or .svg)")                    //
-      ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows");
+      ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows")  //
+      ("class-stats", po::value(&class_stats), "write ground-truth per-class point fractions (CSV: id,name,points,percent)");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -56,6 +92,7 @@ int main(int argc, char** argv) {
     opt.confusion = confusion;
     const auto start = std::chrono::steady_clock::now();
     const auto summary = swicp::sim::simulateSequence(opt, out);
+    if (!class_stats.empty()) writeClassStats(class_stats, summary, opt.scenario);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("%s: %zu frames, %.1f m, %.0f points/scan, %.1f %% labels wrong, %.1f s (%.1f scans/s)\n",
                 out.c_str(), summary.frames, summary.path_length,

@@ -84,7 +84,8 @@ TEST(SimScan, PointsOnAgentsCarryMovingIdsAndOnlyThey) {
       bool on_agent = false;
       for (const auto& a : agents) {
         Primitive grown = a;
-        grown.half += Eigen::Vector3f::Constant(0.12F);
+        // 0.3 m = 5 sigma of the VLP-32 range noise at its longest ranges (3 cm + 0.02 % of 120 m).
+        grown.half += Eigen::Vector3f::Constant(0.3F);
         Interval in;
         const Eigen::Vector3f w = scan.world[i];
         if (intersect(grown, grown.center, w, Eigen::Vector3f::UnitZ(), in) && in.t_in <= 0.0F && in.t_out >= 0.0F) {

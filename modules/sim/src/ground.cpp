@@ -85,13 +85,16 @@ LayoutGround::Surface LayoutGround::urban(double x, double y, const RoadQuery& q
   if (road != nullptr && d <= road->curbOffset()) {
     // Cambered carriageway (2 % fall to the curb), potholes, millimetre roughness.
     s.height = b - 0.02 * std::min(d, road->half_width) + (detail ? pothole(x, y) + 0.006 * rough : 0.0);
-    s.label = d <= road->half_width ? kRoad : kParking;
+    // Parking bays, not a continuous parking lane: elsewhere the strip is plain road.
+    s.label = d <= road->half_width || std::fmod(q.s + 1000.0, 70.0) > 25.0 ? kRoad : kParking;
     s.reflectivity = static_cast<float>(0.09 + 0.08 * tex);
-    if (d < 0.12 && std::fmod(q.s, 9.0) < 3.0 && road->lanes_per_direction >= 1) {
+    // Markings are painted on some stretches only (KITTI labels hardly any: 0.005 % of points).
+    const bool painted = std::fmod(q.s + 1000.0, 300.0) < 80.0;
+    if (painted && d < 0.12 && std::fmod(q.s, 12.0) < 2.0) {
       s.label = kLaneMarking;
       s.reflectivity = 0.75F;
     }
-    if (road->lanes_per_direction >= 2 && std::fabs(d - 3.5) < 0.08 && std::fmod(q.s + 4.0, 12.0) < 4.0) {
+    if (painted && road->lanes_per_direction >= 2 && std::fabs(d - 3.0) < 0.08 && std::fmod(q.s + 4.0, 12.0) < 2.0) {
       s.label = kLaneMarking;
       s.reflectivity = 0.75F;
     }
@@ -145,7 +148,7 @@ LayoutGround::Surface LayoutGround::highway(double x, double y, const RoadQuery&
     s.label = d < median ? kOtherGround : kRoad;
     s.reflectivity = static_cast<float>(0.08 + 0.08 * tex);
     const double lane = std::fmod(d - median, 3.75);
-    if (d > median && d < road->half_width && (lane < 0.15 && std::fmod(q.s, 18.0) < 6.0)) {
+    if (d > median && d < road->half_width && (lane < 0.15 && std::fmod(q.s, 18.0) < 3.0)) {
       s.label = kLaneMarking;
       s.reflectivity = 0.8F;
     }

@@ -56,12 +56,12 @@ inline Primitive& addFoliage(Builder& b, std::uint16_t label, const Eigen::Vecto
 inline void addTree(Builder& b, std::uint16_t trunk_label, std::uint16_t crown_label, const Eigen::Vector2d& xy,
                     double scale) {
   const double z = groundZ(b, xy.x(), xy.y());
-  const double trunk_h = scale * b.rng.uniform(1.8, 3.5);
+  const double trunk_h = scale * b.rng.uniform(1.2, 2.8);
   const double r = scale * b.rng.uniform(0.1, 0.25);
   addCylinder(b, trunk_label, xy, z - 0.2, r, trunk_h + 0.2 + 0.8 * scale, 0.3);
   const double rx = scale * b.rng.uniform(1.6, 3.4);
   const double rz = scale * b.rng.uniform(1.5, 3.2);
-  const Eigen::Vector3d c(xy.x() + b.rng.normal(0.0, 0.2), xy.y() + b.rng.normal(0.0, 0.2), z + trunk_h + 0.8 * rz);
+  const Eigen::Vector3d c(xy.x() + b.rng.normal(0.0, 0.2), xy.y() + b.rng.normal(0.0, 0.2), z + trunk_h + 0.6 * rz);
   addFoliage(b, crown_label, c, Eigen::Vector3d(rx, rx * b.rng.uniform(0.8, 1.2), rz), b.rng.uniform(0.4, 1.1),
              b.rng.uniform(0.03, 0.12) * scale);
 }

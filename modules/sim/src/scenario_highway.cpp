@@ -66,16 +66,16 @@ void highwayObjects(Builder& b) {
       if (u < 0.25) {
         addRun(b, 0, s, std::min(len, s + run), side * (edge + 5.0), -0.3, b.rng.uniform(3.0, 4.5), 0.25,
                kOtherStructure, Material::solid, 0.0, 0.3, 4.0);
-      } else if (u < 0.7) {
-        for (double t = s; t < std::min(len, s + run); t += b.rng.uniform(4.0, 9.0))
-          addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t, side * (edge + b.rng.uniform(7.0, 25.0))),
-                  b.rng.uniform(0.9, 1.5));
-        addRun(b, 0, s, std::min(len, s + run), side * (edge + b.rng.uniform(5.0, 9.0)), 0.0, b.rng.uniform(1.0, 3.0),
+      } else if (u < 0.85) {
+        for (double t = s; t < std::min(len, s + run); t += b.rng.uniform(3.0, 7.0))
+          addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t, side * (edge + b.rng.uniform(6.0, 20.0))),
+                  b.rng.uniform(0.9, 1.6));
+        addRun(b, 0, s, std::min(len, s + run), side * (edge + b.rng.uniform(3.5, 6.0)), 0.0, b.rng.uniform(1.5, 3.5),
                b.rng.uniform(1.5, 3.0), kVegetation, Material::foliage, 0.35, 0.45, 3.0);
-      } else if (u < 0.8) {
+      } else if (u < 0.92) {
         addRun(b, 0, s, std::min(len, s + run), side * (edge + 12.0), 0.0, 1.6, 0.05, kFence, Material::porous, 0.6, 0.3);
       }
-      s += run + b.rng.uniform(30.0, 250.0);
+      s += run + b.rng.uniform(20.0, 120.0);
     }
     // Occasional farm buildings or warehouses well off the road.
     for (double t = b.rng.uniform(100.0, 500.0); t < len; t += b.rng.uniform(300.0, 900.0)) {
@@ -123,15 +123,15 @@ void highwayAgents(Builder& b) {
     AgentKind kind = AgentKind::car;
     a.label = kMovingCar;
     speed = b.rng.uniform(22.0, 34.0);
-    if (u < 0.16) {
+    if (u < 0.08) {
       kind = AgentKind::truck;
       a.label = kMovingTruck;
       speed = b.rng.uniform(22.0, 25.0);
-    } else if (u < 0.2) {
+    } else if (u < 0.09) {
       kind = AgentKind::bus;
       a.label = kMovingBus;
       speed = b.rng.uniform(23.0, 27.0);
-    } else if (u < 0.25) {
+    } else if (u < 0.13) {
       kind = AgentKind::van;
       a.label = kMovingOther;
     }

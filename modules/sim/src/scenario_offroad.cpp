@@ -50,9 +50,9 @@ void offroadObjects(Builder& b) {
       const double forest = fractalNoise(p.x(), p.y(), 60.0, 2, sc.seed ^ 0xF0);
       const double scrub = fractalNoise(p.x(), p.y(), 25.0, 2, sc.seed ^ 0xF1);
       const double u = b.rng.uniform();
-      if (forest > 0.25 && u < 0.22) {
+      if (forest > 0.35 && u < 0.07) {
         addTree(b, kTree, kTree, p, b.rng.uniform(1.0, 1.8));
-      } else if (scrub > -0.1 && u < 0.18 + 0.3 * std::max(0.0, scrub)) {
+      } else if (scrub > -0.3 && u < 0.26 + 0.3 * std::max(0.0, scrub)) {
         const double z = groundZ(b, p.x(), p.y());
         const double r = b.rng.uniform(0.5, 1.9);
         addFoliage(b, kBush, Eigen::Vector3d(p.x(), p.y(), z + 0.55 * r),

@@ -123,17 +123,17 @@ void lineSide(Builder& b, int road, double side) {
     const double end = std::min(len - 2.0, s + section);
     const double u = b.rng.uniform();
     const double prop = r.outerEdge() + b.rng.uniform(0.3, 0.8);  // property line
-    if (u < 0.35) {  // row houses close to the sidewalk, small gaps
+    if (u < 0.25) {  // row houses close to the sidewalk, small gaps
       double t = s;
       while (t < end) {
         const double l = b.rng.uniform(9.0, 25.0);
         addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(0.5, 2.5));
         t += l + (b.rng.chance(0.4) ? b.rng.uniform(2.0, 6.0) : 0.3);
       }
-    } else if (u < 0.75) {  // detached houses behind a hedge or fence, trees in the front gardens
-      const bool hedge = b.rng.chance(0.55);
+    } else if (u < 0.65) {  // detached houses behind a hedge or fence, trees in the front gardens
+      const bool hedge = b.rng.chance(0.8);
       if (hedge)
-        addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(0.9, 2.2), b.rng.uniform(0.7, 1.3), kVegetation,
+        addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(1.4, 3.0), b.rng.uniform(0.8, 1.5), kVegetation,
                Material::foliage, 0.3, 0.45);
       else
         addRun(b, road, s, end, side * prop, 0.0, b.rng.uniform(1.0, 2.0), 0.06, kFence,
@@ -141,16 +141,20 @@ void lineSide(Builder& b, int road, double side) {
       double t = s;
       while (t < end) {
         const double l = b.rng.uniform(9.0, 18.0);
-        addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(4.0, 9.0));
-        if (b.rng.chance(0.6)) addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t + 0.5 * l, side * (prop + 2.5)), 1.0);
+        addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(3.0, 7.0));
+        if (b.rng.chance(0.8))
+          addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t + 0.5 * l, side * (prop + 2.5)), b.rng.uniform(0.9, 1.4));
         t += l + b.rng.uniform(4.0, 12.0);
       }
     } else {  // green: lawn, shrubs and trees; sometimes a fence along a yard or a sports ground
-      for (double t = s; t < end; t += b.rng.uniform(5.0, 11.0)) {
+      if (b.rng.chance(0.85))
+        addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(1.2, 2.8), b.rng.uniform(0.8, 1.5), kVegetation,
+               Material::foliage, 0.3, 0.45);
+      for (double t = s; t < end; t += b.rng.uniform(2.5, 6.0)) {
         const Eigen::Vector2d p = r.path.offsetPoint(t, side * (prop + b.rng.uniform(2.0, 14.0)));
         if (b.scene.roads.clearance(p.x(), p.y()) < 2.0) continue;
         if (b.rng.chance(0.5)) {
-          addTree(b, kTrunk, kVegetation, p, b.rng.uniform(0.8, 1.3));
+          addTree(b, kTrunk, kVegetation, p, b.rng.uniform(0.9, 1.5));
         } else {
           const double z = groundZ(b, p.x(), p.y());
           const double rr = b.rng.uniform(0.6, 1.8);
@@ -167,10 +171,10 @@ void lineSide(Builder& b, int road, double side) {
   // Along the sidewalk: street trees, lights, signs, furniture; parked vehicles in the parking strip.
   const double curb = r.curbOffset();
   for (double t = b.rng.uniform(0.0, 10.0); t < len; t += b.rng.uniform(8.0, 14.0))
-    if (b.rng.chance(0.75)) {
+    if (b.rng.chance(0.9)) {
       const Eigen::Vector2d p = r.path.offsetPoint(t, side * (curb + std::max(0.8, 0.5 * r.verge)));
       if (b.scene.roads.clearance(p.x(), p.y()) > -r.sidewalk && b.scene.roads.nearest(p.x(), p.y(), 20).road == road)
-        addTree(b, kTrunk, kVegetation, p, b.rng.uniform(0.8, 1.2));
+        addTree(b, kTrunk, kVegetation, p, b.rng.uniform(0.9, 1.4));
     }
   for (double t = b.rng.uniform(0.0, 20.0); t < len; t += b.rng.uniform(24.0, 36.0)) {
     const Eigen::Vector2d p = r.path.offsetPoint(t, side * (curb + 0.45));
@@ -230,14 +234,14 @@ void urbanRoads(Builder& b) {
     main.path = pathFromSegments(segs, 8.0);
     main.half_width = 6.0;
     main.parking = 2.0;
-    main.verge = 2.0;
-    main.sidewalk = 2.5;
+    main.verge = 1.3;
+    main.sidewalk = 3.5;
     main.lanes_per_direction = 2;
     sc.ego_lateral = -4.5;  // outer of the two 3 m lanes in the direction of travel
     for (double js : junction_s) {
       const PathSample ps = main.path.at(js);
       junctions.push_back({ps.position, ps.heading + 0.5 * kPi, 0.0});
-      if (b.rng.chance(0.45)) b.stops.push_back(js - 14.0);
+      if (b.rng.chance(0.3)) b.stops.push_back(js - 14.0);
     }
     sc.roads.add(std::move(main));
   } else {
@@ -283,8 +287,8 @@ void urbanAgents(Builder& b) {
     lead.t_begin = t0;
     lead.t_end = t0 + b.rng.uniform(15.0, 40.0);
     sc.agents.push_back(lead);
-    if (main.lanes_per_direction >= 2 && b.rng.chance(0.7)) {
-      Agent side = make(b.rng.chance(0.8) ? AgentKind::car : AgentKind::truck, kMovingCar);
+    if (main.lanes_per_direction >= 2 && b.rng.chance(b.dynamic_stress ? 0.9 : 0.35)) {
+      Agent side = make(b.rng.chance(0.9) ? AgentKind::car : AgentKind::truck, kMovingCar);
       if (side.parts.size() == 3 && side.parts[0].half.x() > 0.85F && side.parts[1].half.z() > 1.0F) side.label = kMovingTruck;
       side.motion = AgentMotion::follow_ego;
       side.lateral = sc.ego_lateral + lane;
@@ -335,7 +339,7 @@ void urbanAgents(Builder& b) {
     p.s0 = s;
     sc.agents.push_back(p);
   }
-  for (double s = 40.0; s < ego_len; s += b.rng.uniform(120.0, 300.0) / mult) {
+  for (double s = 60.0; s < ego_len; s += b.rng.uniform(250.0, 600.0) / mult) {
     Agent c = make(AgentKind::cyclist, kMovingBicyclist);
     c.direction = b.rng.chance(0.6) ? 1 : -1;
     // Same-direction cyclists keep to the inner lane's right edge, out of the ego's lane.

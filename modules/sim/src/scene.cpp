@@ -49,7 +49,11 @@ GroundStyle styleOf(const std::string& scenario) {
 }
 
 SpeedPlan speedPlan(const std::string& scenario) {
-  SpeedPlan p;
+  SpeedPlan p;  // urban: KITTI 00 averages 8.2 m/s including its stops
+  p.v_min = 7.0;
+  p.v_max = 12.0;
+  p.lateral_accel = 2.5;
+  p.stop_max = 5.0;
   if (scenario == "highway") {
     p.v_min = 20.0;
     p.v_max = 30.0;

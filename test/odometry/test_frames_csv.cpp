@@ -37,7 +37,7 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   ASSERT_EQ(lines.size(), 2U);
   const auto header = swicp::splitList(lines[0]);
   const auto row = swicp::splitList(lines[1]);
-  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 7U);
+  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 8U);
   EXPECT_EQ(header[5], "weight_structure");
   EXPECT_EQ(header[5 + swicp::kCategoryCount - 1], "weight_void");
   ASSERT_EQ(row.size(), header.size());

@@ -136,7 +136,7 @@ TEST(OdometryPipeline, CorridorIsFlaggedDegenerateAndFallbackOptionTakesThePredi
     EXPECT_TRUE(frame.pose.matrix().allFinite());
     std::cout << "corridor frame " << i << " degenerate " << frame.degenerate << " reason "
               << swicp::odometry::fallbackReasonName(frame.reason) << " " << frame.detail << " corr "
-              << frame.correspondences << " used " << frame.points_used << "\n";
+              << frame.correspondences << " used " << frame.points_used << " ratio " << frame.eigen_ratio << "\n";
   }
   EXPECT_GE(flagged, run.frames.size() - 2) << "the corridor axis is unobservable in every frame";
 }
@@ -189,7 +189,7 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
   EXPECT_TRUE(jump.reason == FallbackReason::implausible_update || jump.reason == FallbackReason::low_inlier_ratio ||
               jump.reason == FallbackReason::too_few_correspondences)
       << swicp::odometry::fallbackReasonName(jump.reason);
-  EXPECT_LT(translationError(jump.pose, drivePose(8)), 0.1);  // the prediction
+  EXPECT_LT(translationError(jump.pose, drivePose(8)), 0.1) << swicp::odometry::fallbackReasonName(jump.reason) << " prev err " << translationError(run.frames[7].pose, drivePose(7));  // the prediction
   for (std::size_t i = 9; i < 14; ++i) {
     EXPECT_FALSE(run.frames[i].fallback) << "frame " << i;
     EXPECT_LT(translationError(run.frames[i].pose, drivePose(i)), 0.05) << "frame " << i;

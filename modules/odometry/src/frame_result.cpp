@@ -29,7 +29,7 @@ void FramesCsvWriter::open(const std::filesystem::path& file) {
   if (!out_) fail(file, "cannot open for writing");
   out_ << "frame,points_in,points_used,correspondences,iterations";
   for (const auto name : kCategoryNames) out_ << ",weight_" << name;
-  out_ << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m\n";
+  out_ << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio\n";
   out_.flush();
   if (!out_) fail(file, "write failed (disk full?)");
 }
@@ -42,7 +42,7 @@ void FramesCsvWriter::append(const FrameResult& r) {
   out_ << ',' << std::fixed << std::setprecision(3) << finite(r.runtime_ms) << std::defaultfloat << ','
        << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
        << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
-       << finite(r.rms_residual) << '\n';
+       << finite(r.rms_residual) << ',' << finite(r.eigen_ratio) << '\n';
   out_.flush();
   if (!out_) fail(path_, "write failed (disk full?)");
 }

@@ -140,7 +140,11 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   const RegistrationReport& report = icp_.report();
   result.iterations = report.iterations;
   result.correspondences = report.correspondences;
-  result.degenerate = report.degenerate;
+  const double largest = report.eigenvalues.maxCoeff();
+  result.eigen_ratio = largest > 0.0 ? std::max(report.eigenvalues.minCoeff(), 0.0) / largest : 0.0;
+  // The solver flags directions it held; the ratio check also catches a system that is merely
+  // ill-conditioned by the configured threshold (e.g. a corridor with slightly noisy normals).
+  result.degenerate = report.degenerate || result.eigen_ratio < config_.registration.degeneracy_threshold;
   result.rms_residual = std::isfinite(report.rms_residual) ? report.rms_residual : 0.0;
   if (weights_) result.category_weight_mass = weights_->lastCategoryMass();
 
@@ -157,7 +161,12 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   // Float registration output: re-orthonormalise the rotation before chaining in double.
   registered.linear() = Eigen::Quaterniond(registered.rotation()).normalized().toRotationMatrix();
   outcome.reason = check(registered, prediction, source.size(), result);
-  if (outcome.reason == FallbackReason::none) outcome.pose = registered;
+  if (outcome.reason == FallbackReason::none) {
+    outcome.pose = registered;
+    // Consecutive frames overlap alike; a sudden collapse of the ratio is what a wrong-place scan shows.
+    const double ratio = static_cast<double>(result.correspondences) / static_cast<double>(source.size());
+    inlier_ratio_average_ = inlier_ratio_average_ == 0.0 ? ratio : 0.8 * inlier_ratio_average_ + 0.2 * ratio;
+  }
   return outcome;
 }
 
@@ -167,7 +176,8 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
   if (result.correspondences < static_cast<std::size_t>(o.min_correspondences)) {
     return FallbackReason::too_few_correspondences;
   }
-  if (static_cast<double>(result.correspondences) < o.min_inlier_ratio * static_cast<double>(source_size)) {
+  const double inlier_ratio = static_cast<double>(result.correspondences) / static_cast<double>(source_size);
+  if (inlier_ratio < o.min_inlier_ratio || inlier_ratio < o.min_relative_inlier_ratio * inlier_ratio_average_) {
     return FallbackReason::low_inlier_ratio;
   }
   if (o.require_convergence && !icp_.hasConverged()) return FallbackReason::not_converged;
@@ -201,6 +211,7 @@ void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3
 void OdometryPipeline::resetMap() {
   map_->clear();
   threshold_.reset();
+  inlier_ratio_average_ = 0.0;
 }
 
 }  // namespace swicp::odometry

@@ -134,6 +134,11 @@ RunSummary runSequence(const RunOptions& options) {
     summary.fallbacks += result.fallback ? 1 : 0;
     summary.degenerate += result.degenerate ? 1 : 0;
     runtimes.push_back(result.runtime_ms);
+    if (result.fallback && !options.quiet) {
+      std::fprintf(stderr, "%sframe %zu: fallback to the prediction (%s)%s%s\n", options.progress ? "\n" : "", i,
+                   std::string(fallbackReasonName(result.reason)).c_str(), result.detail.empty() ? "" : ": ",
+                   result.detail.c_str());
+    }
     if (options.progress && !options.quiet) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       printProgress(i - options.start + 1, end - options.start, i, elapsed);

@@ -16,7 +16,7 @@ namespace swicp::odometry {
 struct OdometrySettings {
   double min_range = 2.0;     // m; drops returns from the ego vehicle
   double max_range = 100.0;   // m; also the scale of the rotation error in the adaptive threshold
-  double map_voxel_size = 0.5;           // m; voxel of the subset inserted into the map
+  double map_voxel_size = 0.8;           // m; voxel of the subset inserted into the map
   double registration_voxel_size = 1.5;  // m; voxel of the coarser subset that is registered
   bool deskew = true;                    // motion-compensate when the scan has per-point times
   double scan_period = 0.1;              // s; sweep duration, used when the sequence has no times
@@ -28,6 +28,7 @@ struct OdometrySettings {
   int min_points = 100;                  // registration subset smaller than this -> fallback
   int min_correspondences = 50;          // fewer correspondences -> fallback
   double min_inlier_ratio = 0.2;         // correspondences / registered points below this -> fallback
+  double min_relative_inlier_ratio = 0.6;  // ... or below this fraction of the recent average ratio
   double max_correction_translation = 1.5;  // m; |prediction^-1 * result| beyond this -> fallback
   double max_correction_rotation = 10.0;    // deg; likewise for the rotation
   bool require_convergence = false;      // treat "hit max iterations" as a failure
@@ -41,7 +42,7 @@ struct RegistrationSettings {
   int max_iterations = 30;
   double translation_epsilon = 1e-4;  // m; stop when the update is smaller
   double rotation_epsilon = 1e-4;     // rad
-  double degeneracy_threshold = 1e-3; // relative eigenvalue below which a direction is unconstrained
+  double degeneracy_threshold = 1e-2; // relative eigenvalue below which a direction is unconstrained
   int steps_per_iteration = 1;        // Gauss-Newton steps per correspondence search
 };
 

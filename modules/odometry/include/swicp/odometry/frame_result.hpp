@@ -45,6 +45,7 @@ struct FrameResult {
   bool map_reset = false;       // the map was restarted from this frame
   double threshold = 0.0;       // correspondence distance used (m)
   double rms_residual = 0.0;    // m
+  double eigen_ratio = 0.0;     // smallest / largest eigenvalue of the last ICP system (conditioning)
   std::string detail;           // the registration's own failure message, when it gave one
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW

@@ -59,9 +59,9 @@ class VoxelMap {
   [[nodiscard]] std::size_t threads() const { return threads_; }
 
   /// Fuses world-frame points observed in `frame`: a point within min_spacing of a map point, or
-  /// landing in a full voxel, is not added. Each map point within reobservation_radius of a scan point
-  /// nearest to it gains one observation per frame (and one label vote, see label_evidence.hpp);
-  /// last_seen becomes `frame`. Normals are then re-estimated only for points whose k-neighbourhood
+  /// landing in a full voxel, is not added. The map point nearest to each scan point, when within
+  /// reobservation_radius, gains one observation (and one label vote, see label_evidence.hpp) per frame,
+  /// and its last_seen becomes `frame`. Normals are then re-estimated only for points whose k-neighbourhood
   /// changed. Points are processed in the given order, so equal input gives an equal map.
   InsertStats insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame);
 
@@ -89,7 +89,8 @@ class VoxelMap {
                     float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const;
 
   /// A KD-tree over a snapshot of points() (same indices), built on first use after each mutation;
-  /// thread-safe; nullptr while the map is empty. Rebuilding costs far more than a voxel query saves (docs/performance.md): prefer nearest().
+  /// thread-safe; nullptr while the map is empty. A rebuild costs more than a voxel query ever saves
+  /// (docs/performance.md, VoxelMap): prefer nearest().
   [[nodiscard]] std::shared_ptr<const KdTree> kdtree() const;
 
   /// The map sorted by voxel (x, y, z), then insertion order within a voxel: equal for equal inserts.

@@ -13,13 +13,13 @@ echo "swicp demo: output in ${OUT}"
 # --- demo job (owned by the odometry engineer): two synthetic sequences x two weightings ---------
 SIM="${BIN}/swicp_simulate"
 ODO="${BIN}/swicp_odometry"
-FRAMES="${SWICP_DEMO_FRAMES:-300}"
+FRAMES="${SWICP_DEMO_FRAMES:-250}"  # urban: ~113 m, enough for a first 100 m KITTI segment
 declare -A DATASET=([urban]=semantickitti [offroad]=rellis3d)
 
 for scenario in urban offroad; do
   if [ ! -d "${OUT}/${scenario}/velodyne" ]; then
-    echo "swicp demo: simulating ${FRAMES} ${scenario} frames (seed 7)"
-    "${SIM}" --scenario "${scenario}" --frames "${FRAMES}" --seed 7 --out "${OUT}/${scenario}"
+    echo "swicp demo: simulating ${FRAMES} ${scenario} frames (seed 7, VLP-32)"
+    "${SIM}" --scenario "${scenario}" --frames "${FRAMES}" --seed 7 --sensor vlp32 --out "${OUT}/${scenario}" >/dev/null
   fi
   for preset in uniform default; do
     run="${OUT}/runs/${scenario}_${preset}"

@@ -181,9 +181,11 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
     return FallbackReason::low_inlier_ratio;
   }
   if (o.require_convergence && !icp_.hasConverged()) return FallbackReason::not_converged;
+  // Before the first accepted registration the velocity is unknown (the prediction is "standing
+  // still"), so a large correction is expected, e.g. at highway speed, and must not be rejected.
   const CorrectionSize correction = correctionSize(prediction.inverse() * registered);
-  if (correction.translation > o.max_correction_translation ||
-      correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0) {
+  if (velocity_known_ && (correction.translation > o.max_correction_translation ||
+                          correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0)) {
     return FallbackReason::implausible_update;
   }
   if (result.degenerate && o.degenerate_fallback) return FallbackReason::degenerate;
@@ -193,6 +195,7 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
 void OdometryPipeline::accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction) {
   threshold_.update(prediction.inverse() * registered, pose_.inverse() * registered);
   velocity_.update(pose_, registered);
+  velocity_known_ = true;
 }
 
 void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3d& pose, std::size_t frame) {
@@ -212,6 +215,7 @@ void OdometryPipeline::resetMap() {
   map_->clear();
   threshold_.reset();
   inlier_ratio_average_ = 0.0;
+  velocity_known_ = false;
 }
 
 }  // namespace swicp::odometry

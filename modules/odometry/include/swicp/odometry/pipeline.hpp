@@ -75,6 +75,7 @@ class OdometryPipeline {
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   double frame_period_;
   int consecutive_failures_ = 0;
+  bool velocity_known_ = false;  // false until a registration was accepted (and after a map reset)
   double inlier_ratio_average_ = 0.0;  // exponential average over accepted frames (0: none yet)
   bool started_ = false;
 };

@@ -68,7 +68,7 @@ struct SemanticICP<PointSource>::Workspace {
   std::vector<int> batch_target;
   std::vector<float> source_xyz, target_xyz, target_normal, residual, squared_distance;
   std::vector<std::uint32_t> batch_source_label, target_label, target_observations;
-  std::vector<float> batch_source_probability, target_probability, weights;
+  std::vector<float> batch_source_probability, target_probability, target_planarity, weights;
   // The positive-weight terms handed to the solver.
   std::vector<float> term_source, term_target, term_normal, term_weight;
 
@@ -76,6 +76,7 @@ struct SemanticICP<PointSource>::Workspace {
     batch_source.clear(), batch_target.clear(), source_xyz.clear(), target_xyz.clear(), target_normal.clear();
     residual.clear(), squared_distance.clear(), batch_source_label.clear(), target_label.clear();
     target_observations.clear(), batch_source_probability.clear(), target_probability.clear();
+    target_planarity.clear();
   }
 };
 
@@ -193,6 +194,7 @@ bool SemanticICP<PointSource>::computeWeights(Workspace& ws, int iteration) {
   batch.residual = ws.residual.data();
   batch.squared_distance = ws.squared_distance.data();
   batch.target_observations = ws.target_observations.data();
+  batch.target_planarity = ws.target_planarity.data();
   std::string error;
   bool ok = false;
   try {
@@ -236,6 +238,7 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
     ws.target_label.push_back(q.label);
     ws.target_probability.push_back(q.probability);
     ws.target_observations.push_back(q.observations);
+    ws.target_planarity.push_back(q.planarity);
   }
   report_.matched = ws.batch_source.size();
   if (!computeWeights(ws, iteration)) return fail("weight function: " + report_.weight_error, guess);

@@ -27,7 +27,7 @@ struct OdometrySettings {
   double min_motion = 0.1;               // m; frames moving less do not update the model error
   int min_points = 100;                  // registration subset smaller than this -> fallback
   int min_correspondences = 50;          // fewer correspondences -> fallback
-  double min_inlier_ratio = 0.2;         // correspondences / registered points below this -> fallback
+  double min_inlier_ratio = 0.1;         // correspondences / registered points below this -> fallback
   double min_relative_inlier_ratio = 0.6;  // ... or below this fraction of the recent average ratio
   double max_correction_translation = 1.5;  // m; |prediction^-1 * result| beyond this -> fallback
   double max_correction_rotation = 10.0;    // deg; likewise for the rotation

@@ -6,7 +6,7 @@
 set -euo pipefail
 BIN="$1"; WORK="$2"
 rm -rf "${WORK}"; mkdir -p "${WORK}"
-"${BIN}/swicp_simulate" --scenario urban --frames 30 --seed 5 --sensor vlp32 --out "${WORK}/seq" >/dev/null
+"${BIN}/swicp_simulate" --scenario urban --frames 30 --seed 5 --sensor vlp32 --labels gt --out "${WORK}/seq" >/dev/null
 "${BIN}/swicp_odometry" --sequence "${WORK}/seq" --output "${WORK}/out" --threads 2 --quiet
 for f in poses.txt poses_lidar.txt poses_tum.txt frames.csv metrics.json trajectory.svg; do
   [ -s "${WORK}/out/${f}" ] || { echo "missing ${f}"; exit 1; }

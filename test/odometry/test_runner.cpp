@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,14 @@ namespace fs = std::filesystem;
 using swicp::odometry::RunOptions;
 using swicp::odometry::runSequence;
 
+/// A per-process scratch folder: ctest runs each test case as its own process, possibly in parallel,
+/// and a suite fixture in two processes must not rewrite the same sequence under each other.
+fs::path testTemp() {
+  const fs::path dir = fs::temp_directory_path() / ("swicp_odometry_tests_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
 /// KITTI-like velodyne -> camera calibration (camera z = LiDAR x, x = -y, y = -z) with an offset.
 Eigen::Isometry3d kittiLikeTr() {
   Eigen::Isometry3d tr = Eigen::Isometry3d::Identity();
@@ -27,7 +36,7 @@ Eigen::Isometry3d kittiLikeTr() {
 
 /// Writes a KITTI-layout sequence of the synthetic street with labels, calib, times and camera-frame poses.
 fs::path writeStreetSequence(const std::string& name, std::size_t frames) {
-  const fs::path dir = fs::temp_directory_path() / ("swicp_odometry_test_" + name);
+  const fs::path dir = testTemp() / ("swicp_odometry_test_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir / "velodyne");
   fs::create_directories(dir / "labels");
@@ -51,7 +60,7 @@ fs::path writeStreetSequence(const std::string& name, std::size_t frames) {
 }
 
 fs::path writeConfig(const std::string& name, const std::string& text) {
-  const fs::path file = fs::temp_directory_path() / ("swicp_odometry_test_" + name + ".ini");
+  const fs::path file = testTemp() / ("swicp_odometry_test_" + name + ".ini");
   std::ofstream(file) << text;
   return file;
 }
@@ -65,7 +74,7 @@ RunOptions optionsFor(const fs::path& sequence, const std::string& out_name) {
   RunOptions o;
   o.sequence = sequence;
   o.config = writeConfig(out_name, sceneConfig());
-  o.output = fs::temp_directory_path() / ("swicp_odometry_out_" + out_name);
+  o.output = testTemp() / ("swicp_odometry_out_" + out_name);
   fs::remove_all(o.output);
   o.quiet = true;
   return o;

@@ -206,9 +206,9 @@ TEST(DiskFullMidRun, AppendThatDoesNotFitFailsAndEarlierPosesAreIntact) {
   fs::remove(complete_file);
 }
 
-// KNOWN GAP (docs/reliability.md, "disk full"): the failed append leaves a partial last line, so the
-// file itself no longer parses. Enable when KittiPoseWriter truncates back to its last complete line.
-TEST(DiskFullMidRun, DISABLED_FileItselfStillParsesAfterTheFailedAppend) {
+// The failed append must not leave a partial last line: the writer cuts the file back to its last
+// complete line (io::LineAppender), so the file itself still parses with every pose appended before.
+TEST(DiskFullMidRun, FileItselfStillParsesAfterTheFailedAppend) {
   const fs::path file = scratchFile("diskfull_strict");
   const DiskFullRun run = writeUntilDiskFull(file, straightLine(6));
   EXPECT_EQ(swicp::io::readKittiPoses(file).size(), run.appended);

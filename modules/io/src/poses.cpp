@@ -108,15 +108,10 @@ void writeKittiPoses(const std::filesystem::path& path, const Trajectory& poses)
   closeOrFail(out, path);
 }
 
-void KittiPoseWriter::open(const std::filesystem::path& path) {
-  path_ = path;
-  detail::openForWriting(out_, path);
-}
+void KittiPoseWriter::open(const std::filesystem::path& path) { out_.open(path, /*create_parent=*/true); }
 
 void KittiPoseWriter::append(const Eigen::Isometry3d& pose) {
-  if (!out_.is_open()) throw Error("KittiPoseWriter: append() before open()");
-  out_ << kittiPoseLine(pose) << '\n' << std::flush;
-  if (!out_) fail(path_, "write failed");
+  out_.append(kittiPoseLine(pose));
 }
 
 void writeTumPoses(const std::filesystem::path& path, const Trajectory& poses, const std::vector<double>& times) {
@@ -152,15 +147,10 @@ Trajectory readTumPoses(const std::filesystem::path& path, std::vector<double>* 
   return poses;
 }
 
-void TumPoseWriter::open(const std::filesystem::path& path) {
-  path_ = path;
-  detail::openForWriting(out_, path);
-}
+void TumPoseWriter::open(const std::filesystem::path& path) { out_.open(path, /*create_parent=*/true); }
 
 void TumPoseWriter::append(const Eigen::Isometry3d& pose, double time) {
-  if (!out_.is_open()) throw Error("TumPoseWriter: append() before open()");
-  out_ << tumLine(pose, time) << '\n' << std::flush;
-  if (!out_) fail(path_, "write failed");
+  out_.append(tumLine(pose, time));
 }
 
 Eigen::Isometry3d readCalibTr(const std::filesystem::path& path) {

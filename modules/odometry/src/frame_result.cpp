@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 
 #include "swicp/core/error.hpp"
 
@@ -24,27 +25,25 @@ std::string_view fallbackReasonName(FallbackReason reason) {
 }
 
 void FramesCsvWriter::open(const std::filesystem::path& file) {
-  path_ = file;
-  out_.open(file, std::ios::out | std::ios::trunc);
-  if (!out_) fail(file, "cannot open for writing");
-  out_ << "frame,points_in,points_used,correspondences,iterations";
-  for (const auto name : kCategoryNames) out_ << ",weight_" << name;
-  out_ << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio\n";
-  out_.flush();
-  if (!out_) fail(file, "write failed (disk full?)");
+  out_.open(file);
+  std::ostringstream header;
+  header << "frame,points_in,points_used,correspondences,iterations";
+  for (const auto name : kCategoryNames) header << ",weight_" << name;
+  header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio";
+  out_.append(header.str());
 }
 
 void FramesCsvWriter::append(const FrameResult& r) {
   const auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
-  out_ << r.frame << ',' << r.points_in << ',' << r.points_used << ',' << r.correspondences << ',' << r.iterations;
-  out_ << std::setprecision(6);
-  for (const double mass : r.category_weight_mass) out_ << ',' << finite(mass);
-  out_ << ',' << std::fixed << std::setprecision(3) << finite(r.runtime_ms) << std::defaultfloat << ','
-       << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
-       << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
-       << finite(r.rms_residual) << ',' << finite(r.eigen_ratio) << '\n';
-  out_.flush();
-  if (!out_) fail(path_, "write failed (disk full?)");
+  std::ostringstream row;
+  row << r.frame << ',' << r.points_in << ',' << r.points_used << ',' << r.correspondences << ',' << r.iterations;
+  row << std::setprecision(6);
+  for (const double mass : r.category_weight_mass) row << ',' << finite(mass);
+  row << ',' << std::fixed << std::setprecision(3) << finite(r.runtime_ms) << std::defaultfloat << ','
+      << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
+      << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
+      << finite(r.rms_residual) << ',' << finite(r.eigen_ratio);
+  out_.append(row.str());  // whole rows only, even when the disk fills up
 }
 
 }  // namespace swicp::odometry

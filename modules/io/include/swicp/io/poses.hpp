@@ -13,6 +13,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/StdVector>
 
+#include "swicp/io/line_appender.hpp"
+
 namespace swicp::io {
 
 using Trajectory = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>;
@@ -36,11 +38,10 @@ class KittiPoseWriter {
   explicit KittiPoseWriter(const std::filesystem::path& path) { open(path); }
   void open(const std::filesystem::path& path);
   void append(const Eigen::Isometry3d& pose);
-  [[nodiscard]] bool isOpen() const { return out_.is_open(); }
+  [[nodiscard]] bool isOpen() const { return out_.isOpen(); }
 
  private:
-  std::filesystem::path path_;
-  std::ofstream out_;
+  LineAppender out_;
 };
 
 /// TUM format: "time tx ty tz qx qy qz qw"; times.size() must equal poses.size().
@@ -54,11 +55,10 @@ class TumPoseWriter {
   explicit TumPoseWriter(const std::filesystem::path& path) { open(path); }
   void open(const std::filesystem::path& path);
   void append(const Eigen::Isometry3d& pose, double time);
-  [[nodiscard]] bool isOpen() const { return out_.is_open(); }
+  [[nodiscard]] bool isOpen() const { return out_.isOpen(); }
 
  private:
-  std::filesystem::path path_;
-  std::ofstream out_;
+  LineAppender out_;
 };
 
 /// The `Tr:` entry of a KITTI calib.txt (also accepted: `Tr_velo_to_cam:`). Throws if absent or malformed.

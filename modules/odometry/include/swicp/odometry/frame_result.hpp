@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "swicp/core/label_map.hpp"
+#include "swicp/io/line_appender.hpp"
 
 namespace swicp::odometry {
 
@@ -58,8 +59,7 @@ class FramesCsvWriter {
   void append(const FrameResult& result);
 
  private:
-  std::filesystem::path path_;
-  std::ofstream out_;
+  io::LineAppender out_;
 };
 
 }  // namespace swicp::odometry

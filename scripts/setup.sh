@@ -7,6 +7,9 @@ SWICP_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SWICP_PRESET="${SWICP_PRESET:-release}"
 SWICP_BUILD_DIR="${SWICP_ROOT}/build/${SWICP_PRESET}"
 SWICP_JOBS="${SWICP_JOBS:-$(nproc)}"
+# ccache hashes absolute paths unless told the tree root: with this, a fresh clone in another folder
+# (every CI run) reuses the objects an earlier clone compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-${SWICP_ROOT}}"
 
 # Package -> a file it installs, so the check needs no apt database queries.
 SWICP_PACKAGES=(

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                     //
       ("confusion", po::value(&confusion), "confusion-model config (default configs/sim/confusion_<ontology>.ini)")  //
       ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")       //
+      ("ideal-sensor", po::bool_switch(&opt.ideal_sensor),
+       "perfectly calibrated sensor without mixed pixels (default: the model's calibration error)")  //
       ("trajectory", po::value(&trajectory), "follow these KITTI camera-frame poses (first --frames)")  //
       ("render", po::value(&render), "top-down picture of one scan (.png or .svg)")                    //
       ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows")  //

@@ -2,6 +2,9 @@
 // truth, non-rigid vegetation, non-planar ground, ego speeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <set>
 
 #include "sim_fixture.hpp"
@@ -169,6 +172,52 @@ TEST(SimScan, GroundIsNotAPlane) {
   const double rms = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0) / static_cast<double>(road.size()));
   EXPECT_GT(rms, 0.025);
   EXPECT_GT(sidewalk_z / n_sidewalk - road_z / n_road, 0.08);
+}
+
+// The default hdl64 fires its lasers 0.205 deg higher than it reports (KITTI's known tilt): the same
+// road, seen by the same rays, is written lower by range x tan(0.205 deg) than an ideal sensor writes it.
+TEST(SimScan, CalibrationErrorBendsTheGroundAsKittisTiltDoes) {
+  SimOptions real_options = smallOptions("urban", "hdl64", 1, 5);
+  SimOptions ideal_options = real_options;
+  ideal_options.ideal_sensor = true;
+  const Simulator real(real_options);
+  const Simulator ideal(ideal_options);
+  auto road_height_at = [](const SimulatedScan& scan, float lo, float hi) {
+    std::vector<double> z;
+    for (const auto& p : scan.cloud) {
+      const float r = std::hypot(p.x, p.y);
+      if (semanticId(p.label) == 40 && r > lo && r < hi) z.push_back(p.z);
+    }
+    return median(z);
+  };
+  const auto a = real.groundTruthScan(0);
+  const auto b = ideal.groundTruthScan(0);
+  const double expected_drop = 25.0 * std::tan(0.205 * std::numbers::pi / 180.0);  // 9 cm at 25 m
+  const double drop_far = road_height_at(b, 20.0F, 30.0F) - road_height_at(a, 20.0F, 30.0F);
+  const double drop_near = road_height_at(b, 5.0F, 8.0F) - road_height_at(a, 5.0F, 8.0F);
+  // Per-beam errors (0.03 deg, 1.5 cm) and the road's own relief allow +-40 % around the bias alone.
+  EXPECT_GT(drop_far, 0.6 * expected_drop);
+  EXPECT_LT(drop_far, 1.4 * expected_drop);
+  EXPECT_LT(std::fabs(drop_near), 0.5 * expected_drop) << "near the car the tilt is a few centimetres only";
+}
+
+// Edge rays whose two surfaces are within a pulse length blend into unlabelled (0) points between them;
+// an ideal sensor has none, so every unlabelled point of the default model is such a blend.
+TEST(SimScan, MixedPixelsAtDepthEdgesAreUnlabelledAndOnlyWithTheRealSensor) {
+  SimOptions real_options = smallOptions("urban", "hdl64", 1, 5);
+  SimOptions ideal_options = real_options;
+  ideal_options.ideal_sensor = true;
+  auto unlabelled = [](const SimulatedScan& scan) {
+    return static_cast<double>(std::count_if(scan.cloud.begin(), scan.cloud.end(),
+                                             [](const ScanPoint& p) { return semanticId(p.label) == 0; })) /
+           static_cast<double>(scan.cloud.size());
+  };
+  const double real = unlabelled(Simulator(real_options).groundTruthScan(0));
+  const double ideal = unlabelled(Simulator(ideal_options).groundTruthScan(0));
+  EXPECT_EQ(ideal, 0.0);
+  // SemanticKITTI leaves 1.9 % of its points unlabelled; mixed pixels are a small part of those.
+  EXPECT_GT(real, 0.001);  // measured 0.17 % (seed 5): edges between different classes are a small share
+  EXPECT_LT(real, 0.03);
 }
 
 TEST(SimScan, EgoSpeedsAreTypicalOfEachScenario) {

@@ -185,10 +185,10 @@ LayoutGround::Surface LayoutGround::offroad(double x, double y, const RoadQuery&
       s.height = std::min(s.height, b - 0.03);
       s.height = b - 0.03 - 0.04 * smoothstep(0.62, 0.8, wet);
       s.reflectivity = 0.03F;
-    } else if (wet > 0.3) {
+    } else if (wet > 0.45) {
       s.label = kMud;
       s.reflectivity = static_cast<float>(0.08 + 0.05 * tex);
-    } else if (wet < -0.8) {
+    } else if (wet < -0.95) {
       s.label = kDirt;
       s.reflectivity = static_cast<float>(0.2 + 0.05 * tex);
     } else {
@@ -200,7 +200,7 @@ LayoutGround::Surface LayoutGround::offroad(double x, double y, const RoadQuery&
   }
   s.height = b + hummocks + 0.03 * rough;
   const double stones = fractalNoise(x, y, 30.0, 2, seed_ ^ 0x55);
-  if (stones > 0.95) {
+  if (stones > 1.05) {
     s.label = kRubble;
     s.height += 0.08 * rough;
     s.reflectivity = static_cast<float>(0.22 + 0.1 * tex);

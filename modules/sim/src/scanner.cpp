@@ -14,8 +14,61 @@ struct RayOut {
   float x, y, z, intensity, time;
   std::uint32_t label;
   Eigen::Vector3f world;
+  Eigen::Vector3f origin;  // sensor position at the firing time (world frame)
+  float range;             // as written
   bool valid;
 };
+
+// Mixed pixels only form when the two surfaces are closer than the pulse can separate; beyond that
+// the receiver reports one echo or the other, which is an ordinary edge.
+constexpr float kMixedMinGap = 0.15F;
+constexpr float kMixedMaxGap = 1.5F;
+
+struct BeamCalibration {
+  float sin_true, cos_true;      // the direction the laser really fires at
+  float sin_nominal, cos_nominal;  // the direction the point is written with
+  float range_offset;
+};
+
+std::vector<BeamCalibration> beamCalibration(const SensorModel& m, std::uint64_t seed) {
+  Rng rng(hashCombine(seed, 0xCA11B));
+  std::vector<BeamCalibration> beams;
+  for (const float nominal_deg : m.elevations_deg) {
+    const double nominal = nominal_deg * std::numbers::pi / 180.0;
+    const double error_deg = m.elevation_bias_deg + rng.normal(0.0, m.elevation_error_deg);
+    const double real = nominal + error_deg * std::numbers::pi / 180.0;
+    beams.push_back({static_cast<float>(std::sin(real)), static_cast<float>(std::cos(real)),
+                     static_cast<float>(std::sin(nominal)), static_cast<float>(std::cos(nominal)),
+                     static_cast<float>(rng.normal(0.0, m.range_offset_sigma))});
+  }
+  return beams;
+}
+
+// Blends the farther of two azimuth-neighbouring returns towards the nearer one where their surfaces
+// are within a pulse length; such points belong to neither surface and are written unlabelled (0).
+void addMixedPixels(const SensorModel& m, std::vector<RayOut>& rays, int beams, int cols, Rng& rng) {
+  if (m.mixed_pixel_rate <= 0.0F) return;
+  for (int b = 0; b < beams; ++b) {
+    for (int c = 0; c + 1 < cols; ++c) {
+      RayOut& a = rays[static_cast<std::size_t>(b) * cols + c];
+      RayOut& n = rays[static_cast<std::size_t>(b) * cols + c + 1];
+      if (!a.valid || !n.valid || (a.label & 0xFFFFU) == (n.label & 0xFFFFU)) continue;
+      const float gap = std::fabs(a.range - n.range);
+      if (gap < kMixedMinGap || gap > kMixedMaxGap || !rng.chance(m.mixed_pixel_rate)) continue;
+      RayOut& far = a.range > n.range ? a : n;
+      const float near_range = std::min(a.range, n.range);
+      const auto blended = static_cast<float>(near_range + rng.uniform(0.15, 0.85) * gap);
+      const float scale = blended / far.range;
+      far.x *= scale;
+      far.y *= scale;
+      far.z *= scale;
+      far.world = far.origin + scale * (far.world - far.origin);
+      far.range = blended;
+      far.label = 0;
+      ++c;  // the blended ray is not blended again with its other neighbour
+    }
+  }
+}
 
 // True when the ray (sensor frame) crosses the carrying vehicle's box before distance r.
 bool blockedByVehicle(const SensorModel& m, const Eigen::Vector3f& d, float r) {
@@ -61,12 +114,7 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
   const int cols = m.columns;
   const double t_frame = scene.frameTime(frame);
   Rng rng(hashCombine(scene.seed, 0x5CA9, frame));
-  std::vector<float> sin_e(static_cast<std::size_t>(beams)), cos_e(static_cast<std::size_t>(beams));
-  for (int b = 0; b < beams; ++b) {
-    const double e = m.elevations_deg[static_cast<std::size_t>(b)] * std::numbers::pi / 180.0;
-    sin_e[static_cast<std::size_t>(b)] = static_cast<float>(std::sin(e));
-    cos_e[static_cast<std::size_t>(b)] = static_cast<float>(std::cos(e));
-  }
+  const std::vector<BeamCalibration> calibration = beamCalibration(m, scene.seed);
   // Reused between sweeps: a fresh 5 MB buffer per scan costs more in page faults than the zeroing.
   thread_local std::vector<RayOut> rays;
   rays.resize(static_cast<std::size_t>(beams) * cols);
@@ -93,13 +141,15 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
       RayOut& out = rays[static_cast<std::size_t>(b) * cols + c];
       out.valid = false;
       out.time = static_cast<float>(dt);
-      const Eigen::Vector3f local(cos_e[static_cast<std::size_t>(b)] * ca, cos_e[static_cast<std::size_t>(b)] * sa,
-                                  sin_e[static_cast<std::size_t>(b)]);
+      const BeamCalibration& beam = calibration[static_cast<std::size_t>(b)];
+      const Eigen::Vector3f local(beam.cos_true * ca, beam.cos_true * sa, beam.sin_true);
+      const Eigen::Vector3f written_dir(beam.cos_nominal * ca, beam.cos_nominal * sa, beam.sin_nominal);
       const Eigen::Vector3f dir = rot * local;
       SurfaceHit hit;
       if (!scene.world.trace(origin, dir, m.max_range, t_frame + dt, dynamic, rng, scratch, hit)) continue;
       if (blockedByVehicle(m, local, hit.t)) continue;
-      float range = hit.t + static_cast<float>(rng.normal(0.0, m.range_sigma + m.range_sigma_per_m * hit.t));
+      float range = hit.t + beam.range_offset +
+                    static_cast<float>(rng.normal(0.0, m.range_sigma + m.range_sigma_per_m * hit.t));
       std::uint32_t label = static_cast<std::uint32_t>(hit.label) | (static_cast<std::uint32_t>(hit.instance) << 16U);
       if (rng.chance(m.outlier_rate)) {  // a spurious early return (dust, multipath, rain)
         range = static_cast<float>(rng.uniform(m.min_range, hit.t));
@@ -108,11 +158,14 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
         continue;
       }
       if (range < m.min_range || range > m.max_range) continue;
-      const Eigen::Vector3f p = range * local;
+      // The world position of the point as written (what a perfect pose would map it to), so that
+      // label blobs and tests see the same geometry as the files.
+      const Eigen::Vector3f p = range * written_dir;
       out = {p.x(), p.y(), p.z(), intensityOf(m, hit, dir, range, rng), static_cast<float>(dt), label,
-             origin + range * dir, true};
+             origin + rot * p, origin, range, true};
     }
   }
+  addMixedPixels(m, rays, beams, cols, rng);
   SimulatedScan scan;
   scan.cloud.reserve(rays.size());
   // Ring-major order (beam 0 = top ring first), as KITTI and Ouster files are laid out.

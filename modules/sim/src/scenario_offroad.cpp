@@ -50,7 +50,7 @@ void offroadObjects(Builder& b) {
       const double forest = fractalNoise(p.x(), p.y(), 60.0, 2, sc.seed ^ 0xF0);
       const double scrub = fractalNoise(p.x(), p.y(), 25.0, 2, sc.seed ^ 0xF1);
       const double u = b.rng.uniform();
-      if (forest > 0.35 && u < 0.07) {
+      if (forest > 0.35 && u < 0.035) {
         addTree(b, kTree, kTree, p, b.rng.uniform(1.0, 1.8));
       } else if (scrub > -0.3 && u < 0.26 + 0.3 * std::max(0.0, scrub)) {
         const double z = groundZ(b, p.x(), p.y());
@@ -74,7 +74,7 @@ void offroadObjects(Builder& b) {
     const double pz = sc.ground->baseHeight(pad.x(), pad.y());
     sc.ground->addZone({pad, 11.0, kConcrete, 0.3F, true, pz + 0.05, 0.005});
     sc.ground->addZone({trail.path.offsetPoint(s + 14.0, side * 6.0), 5.0, kAsphalt, 0.12F, false, 0.0, 0.005});
-    sc.ground->addZone({trail.path.offsetPoint(s - 18.0, side * 12.0), 4.0, kRubble, 0.25F, false, 0.0, 0.1});
+    sc.ground->addZone({trail.path.offsetPoint(s - 18.0, side * 12.0), 2.5, kRubble, 0.25F, false, 0.0, 0.1});
     addBox(b, kBuilding, pad, yaw, pz - 0.3, b.rng.uniform(4.0, 7.0), b.rng.uniform(3.0, 5.0), b.rng.uniform(2.0, 3.5), 0.3);
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector2d pp = trail.path.offsetPoint(s - 30.0 + 20.0 * i, side * 3.0);

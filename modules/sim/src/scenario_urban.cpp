@@ -123,14 +123,14 @@ void lineSide(Builder& b, int road, double side) {
     const double end = std::min(len - 2.0, s + section);
     const double u = b.rng.uniform();
     const double prop = r.outerEdge() + b.rng.uniform(0.3, 0.8);  // property line
-    if (u < 0.25) {  // row houses close to the sidewalk, small gaps
+    if (u < 0.4) {  // row houses close to the sidewalk, small gaps
       double t = s;
       while (t < end) {
         const double l = b.rng.uniform(9.0, 25.0);
         addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(0.5, 2.5));
         t += l + (b.rng.chance(0.4) ? b.rng.uniform(2.0, 6.0) : 0.3);
       }
-    } else if (u < 0.65) {  // detached houses behind a hedge or fence, trees in the front gardens
+    } else if (u < 0.75) {  // detached houses behind a hedge or fence, trees in the front gardens
       const bool hedge = b.rng.chance(0.8);
       if (hedge)
         addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(1.4, 3.0), b.rng.uniform(0.8, 1.5), kVegetation,
@@ -232,12 +232,22 @@ void urbanRoads(Builder& b) {
     }
     Road main;
     main.path = pathFromSegments(segs, 8.0);
-    main.half_width = 6.0;
+    // Most KITTI driving is on residential streets (one lane each way, parked cars both sides); some
+    // seeds get a four-lane arterial, where a companion car can pace the ego in the next lane.
+    if (b.rng.chance(0.35)) {
+      main.half_width = 6.0;
+      main.verge = 1.3;
+      main.sidewalk = 3.5;
+      main.lanes_per_direction = 2;
+      sc.ego_lateral = -4.5;  // outer of the two 3 m lanes in the direction of travel
+    } else {
+      main.half_width = 3.5;
+      main.verge = b.rng.chance(0.5) ? b.rng.uniform(0.8, 2.0) : 0.0;
+      main.sidewalk = b.rng.uniform(2.5, 3.5);
+      main.lanes_per_direction = 1;
+      sc.ego_lateral = -1.75;
+    }
     main.parking = 2.0;
-    main.verge = 1.3;
-    main.sidewalk = 3.5;
-    main.lanes_per_direction = 2;
-    sc.ego_lateral = -4.5;  // outer of the two 3 m lanes in the direction of travel
     for (double js : junction_s) {
       const PathSample ps = main.path.at(js);
       junctions.push_back({ps.position, ps.heading + 0.5 * kPi, 0.0});
@@ -343,7 +353,9 @@ void urbanAgents(Builder& b) {
     Agent c = make(AgentKind::cyclist, kMovingBicyclist);
     c.direction = b.rng.chance(0.6) ? 1 : -1;
     // Same-direction cyclists keep to the inner lane's right edge, out of the ego's lane.
-    c.lateral = c.direction > 0 ? sc.ego_lateral + 2.9 : main.half_width - 0.8;
+    // (on a one-lane street at the right edge: the ego's right side stays 5 cm clear).
+    c.lateral = c.direction > 0 ? (main.lanes_per_direction >= 2 ? sc.ego_lateral + 2.9 : -(main.half_width - 0.45))
+                                : main.half_width - 0.8;
     c.speed = b.rng.uniform(3.5, 6.5);
     c.s0 = s;
     sc.agents.push_back(c);

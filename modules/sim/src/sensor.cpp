@@ -19,6 +19,10 @@ SensorModel hdl64() {
   m.max_range = 120.0F;
   m.range_sigma = 0.02F;
   m.mount_height = 1.73F;
+  m.elevation_bias_deg = 0.205F;  // the tilt CT-ICP corrects on KITTI scans
+  m.elevation_error_deg = 0.03F;
+  m.range_offset_sigma = 0.015F;
+  m.mixed_pixel_rate = 0.5F;
   return m;
 }
 
@@ -39,6 +43,9 @@ SensorModel os1_64() {
   m.organised = true;
   m.blind_min = {-0.8F, -0.55F, -2.0F};
   m.blind_max = {0.6F, 0.55F, -0.35F};
+  m.elevation_error_deg = 0.03F;
+  m.range_offset_sigma = 0.01F;
+  m.mixed_pixel_rate = 0.5F;
   return m;
 }
 
@@ -55,10 +62,20 @@ SensorModel vlp32() {
   m.max_range = 200.0F;
   m.range_sigma = 0.03F;
   m.mount_height = 1.8F;
+  m.elevation_error_deg = 0.05F;
+  m.range_offset_sigma = 0.015F;
+  m.mixed_pixel_rate = 0.5F;
   return m;
 }
 
 }  // namespace
+
+void makeIdeal(SensorModel& m) {
+  m.elevation_bias_deg = 0.0F;
+  m.elevation_error_deg = 0.0F;
+  m.range_offset_sigma = 0.0F;
+  m.mixed_pixel_rate = 0.0F;
+}
 
 std::vector<std::string> sensorNames() { return {"hdl64", "os1-64", "vlp32"}; }
 

@@ -85,6 +85,7 @@ Simulator::Simulator(const SimOptions& options) : options_(options) {
     scene_ = buildScene(request);  // throws the "unknown scenario" error
   }
   request.sensor = sensorModel(options.sensor.empty() ? defaultSensor(options.scenario) : options.sensor);
+  if (options.ideal_sensor) makeIdeal(request.sensor);
   if (!options.trajectory.empty()) request.recorded = recordedLidarPoses(options.trajectory);
   scene_ = buildScene(request);
   if (options.predicted_labels) {

@@ -23,6 +23,16 @@ struct SensorModel {
   float mount_height = 1.73F;         // m above the ground
   float intensity_scale = 1.0F;       // KITTI remission is ~[0,1]; RELLIS-3D's Ouster values are ~1e-2 of that
   bool organised = false;             // write no-returns as (0,0,0) points (Ouster/RELLIS-3D style)
+  // Residual intrinsic calibration of the unit: rays leave at the nominal elevation plus these errors,
+  // but points are written with the nominal angles, as a real driver does. KITTI's HDL-64E points are
+  // known to sit ~0.2 deg too low (IMLS-SLAM and CT-ICP re-tilt them): a flat road appears as a shallow
+  // bowl, one of the systematic errors behind real-world drift. Per-beam errors are drawn once per seed.
+  float elevation_bias_deg = 0.0F;    // common to every beam
+  float elevation_error_deg = 0.0F;   // 1-sigma per beam
+  float range_offset_sigma = 0.0F;    // m, 1-sigma constant range offset per beam
+  // Beam footprint at depth edges: when neighbouring rays hit surfaces less than a pulse length apart
+  // the echoes merge and the return lies in between ("mixed pixels"); annotators leave those unlabelled.
+  float mixed_pixel_rate = 0.0F;      // probability that such an edge ray returns a blended range
   // The carrying vehicle's roof and body below the sensor (sensor frame): rays through it are lost. KITTI's
   // lowest beam still reaches the ground ~4 m ahead, less behind where the roof is longer.
   Eigen::Vector3f blind_min{-1.6F, -0.85F, -2.0F};
@@ -34,5 +44,7 @@ struct SensorModel {
 /// "hdl64", "os1-64" or "vlp32"; throws swicp::Error naming the known models otherwise.
 SensorModel sensorModel(std::string_view name);
 std::vector<std::string> sensorNames();
+/// Perfect calibration and no mixed pixels (--ideal-sensor): only noise, dropouts and outliers remain.
+void makeIdeal(SensorModel& m);
 
 }  // namespace swicp::sim

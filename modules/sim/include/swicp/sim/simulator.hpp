@@ -28,6 +28,7 @@ struct SimOptions {
   std::string sensor;  // empty: defaultSensor(scenario)
   bool predicted_labels = true;
   bool skew = false;
+  bool ideal_sensor = false;  // no calibration error, no mixed pixels (sensor::makeIdeal)
   std::filesystem::path trajectory;  // KITTI camera-frame poses to follow (empty: plan a drive)
   std::filesystem::path confusion;   // empty: configs/sim/confusion_<ontology>.ini
   std::filesystem::path render;      // picture of frame render_frame (.png or .svg)

@@ -53,7 +53,9 @@ TEST(VoxelMapInsert, VoxelSizeDecidesWhichPointsShareAVoxel) {
 }
 
 TEST(VoxelMapInsert, MinimumSpacing) {
-  VoxelMap map;  // min_spacing 0.1
+  VoxelMapConfig c;
+  c.min_spacing = 0.1;
+  VoxelMap map(c);
   Scan scan = single(0.5F, 0.5F, 0.5F);
   scan.push_back(ScanPoint(0.5F, 0.5F, 0.59F));  // 0.09 away: rejected
   scan.push_back(ScanPoint(0.5F, 0.5F, 0.62F));  // 0.12 away: kept
@@ -61,7 +63,7 @@ TEST(VoxelMapInsert, MinimumSpacing) {
   EXPECT_EQ(map.size(), 2U);
   EXPECT_EQ(s.rejected_spacing, 1U);
   // Spacing applies across voxel borders too: 0.04 apart, different voxels.
-  VoxelMap border;
+  VoxelMap border(c);
   Scan across = single(0.98F, 0.5F, 0.5F);
   across.push_back(ScanPoint(1.02F, 0.5F, 0.5F));
   border.insert(across, 0);
@@ -99,7 +101,7 @@ TEST(VoxelMapInsert, ObservationsCountFramesNotHits) {
 }
 
 TEST(VoxelMapInsert, NearbyScanPointReobservesEvenWhenAdded) {
-  VoxelMap map;  // min_spacing 0.1, reobservation_radius 0.5
+  VoxelMap map;  // min_spacing 0.2, reobservation_radius 0.5
   map.insert(single(0.5F, 0.5F, 0.5F), 0);
   const InsertStats s = map.insert(single(0.5F, 0.5F, 0.8F), 1);  // 0.3 away: added and re-observes
   EXPECT_EQ(s.added, 1U);

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "map_test_util.hpp"
 #include "swicp/map/voxel_map.hpp"
@@ -57,6 +59,7 @@ TEST(VoxelMapNormals, CylinderNormalsAreRadial) {
     }
   VoxelMapConfig c;
   c.max_points_per_voxel = 100;  // a curved surface crosses voxels obliquely: up to ~40 grid points each
+  c.min_spacing = 0.1;           // below the 0.2 m grid step
   VoxelMap map(c);
   map.insert(scan, 0);
   ASSERT_EQ(map.size(), scan.size());
@@ -87,8 +90,17 @@ TEST(VoxelMapNormals, TooFewOrCollinearNeighboursGiveNoNormal) {
   }
 }
 
+/// Re-estimates a normal after every neighbourhood change: the map then equals a freshly built one.
+VoxelMapConfig refreshEveryChange() {
+  VoxelMapConfig c;
+  c.normal_refresh_changes = 1;
+  return c;
+}
+
 TEST(VoxelMapNormals, OnlyChangedNeighbourhoodsAreRecomputed) {
-  VoxelMap map;
+  VoxelMapConfig c = refreshEveryChange();
+  c.min_spacing = 0.1;  // the probe point below lies 0.15 m from the plane
+  VoxelMap map(c);
   const Scan a = tiltedPlane(0.0F);
   map.insert(a, 0);
   EXPECT_EQ(map.normalsComputed(), a.size());
@@ -127,7 +139,7 @@ Scan structuredScene(std::uint32_t seed, float shift) {
 }
 
 TEST(VoxelMapNormals, IncrementalUpdatesMatchAFreshMap) {
-  VoxelMapConfig c;
+  VoxelMapConfig c = refreshEveryChange();
   c.max_radius = 12.0;
   VoxelMap incremental(c);
   for (std::uint32_t f = 0; f < 6; ++f) {
@@ -151,6 +163,117 @@ TEST(VoxelMapNormals, IncrementalUpdatesMatchAFreshMap) {
     with_normal += b.planarity > 0.0F ? 1 : 0;
   }
   EXPECT_GT(with_normal, fresh.size() / 2);
+}
+
+/// Index of the map point at p (exact position), or -1.
+int indexAt(const VoxelMap& map, const Eigen::Vector3f& p) {
+  float sq = 0.0F;
+  const int i = map.nearest(p, 1e-3F, &sq);
+  return i >= 0 && sq == 0.0F ? i : -1;
+}
+
+TEST(VoxelMapNormals, ThrottledNormalIsRefreshedOnceStale) {
+  VoxelMapConfig c;
+  c.normal_refresh_changes = 3;
+  VoxelMap map(c);
+  map.insert(tiltedPlane(0.0F), 0);  // every point gets a normal of z = 0.3 x - 0.2 y + 1
+  const Eigen::Vector3f centre(3.0F, 3.0F, 0.3F * 3.0F - 0.2F * 3.0F + 1.0F);
+  const int target = indexAt(map, centre);
+  ASSERT_GE(target, 0);
+  const MapPoint original = map.points()[static_cast<std::size_t>(target)];
+  ASSERT_GT(original.planarity, 0.0F);
+  EXPECT_EQ(map.pendingChanges(static_cast<std::size_t>(target)), 0U);
+  // Points 0.24 m above the plane at the centre and at two of its grid neighbours: closer to the centre
+  // than its 10th neighbour (0.51 m away), farther than min_spacing from every map point. The first two
+  // only count as changes; the third refreshes the normal.
+  const Eigen::Vector3f offsets[] = {{0.0F, 0.0F, 0.24F}, {0.25F, 0.0F, 0.075F + 0.24F}, {0.0F, 0.25F, -0.05F + 0.24F}};
+  for (std::size_t n = 0; n < 3; ++n) {
+    const Eigen::Vector3f p = centre + offsets[n];
+    ASSERT_EQ(map.insert(test::single(p.x(), p.y(), p.z()), static_cast<std::uint32_t>(n + 1)).added, 1U);
+    const MapPoint& now = map.points()[static_cast<std::size_t>(target)];
+    if (n < 2) {
+      EXPECT_EQ(map.pendingChanges(static_cast<std::size_t>(target)), n + 1);
+      EXPECT_EQ(now.getNormalVector3fMap(), original.getNormalVector3fMap()) << "refreshed too early, change " << n;
+    } else {
+      EXPECT_EQ(map.pendingChanges(static_cast<std::size_t>(target)), 0U);
+      EXPECT_GT(angleTo(now, original.getNormalVector3fMap().cast<double>()), 1e-3) << "not refreshed after 3 changes";
+    }
+  }
+  // A refreshed throttled normal equals what a map refreshing on every change computes.
+  VoxelMap exact(refreshEveryChange());
+  exact.insert(tiltedPlane(0.0F), 0);
+  for (std::size_t n = 0; n < 3; ++n) {
+    const Eigen::Vector3f p = centre + offsets[n];
+    exact.insert(test::single(p.x(), p.y(), p.z()), static_cast<std::uint32_t>(n + 1));
+  }
+  EXPECT_EQ(exact.points()[static_cast<std::size_t>(target)].getNormalVector3fMap(),
+            map.points()[static_cast<std::size_t>(target)].getNormalVector3fMap());
+}
+
+TEST(VoxelMapNormals, PointWithoutNormalIsRetriedOnEveryChange) {
+  VoxelMapConfig c;
+  c.normal_refresh_changes = 10;  // a point with a normal would wait for 10 changes
+  VoxelMap map(c);
+  // Points on a small planar disc, added one per frame: the first has no normal until it has
+  // min_normal_neighbours = 5 neighbours (itself included), and must get one exactly then.
+  const Eigen::Vector3f first(0.5F, 0.5F, 0.5F);
+  const Eigen::Vector3f ring[] = {{0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F}, {-0.3F, 0.0F, 0.0F},
+                                  {0.0F, -0.3F, 0.0F}, {0.25F, 0.25F, 0.0F}};
+  map.insert(test::single(first.x(), first.y(), first.z()), 0);
+  ASSERT_EQ(map.points()[0].planarity, 0.0F);
+  for (std::size_t n = 0; n < 5; ++n) {
+    const Eigen::Vector3f p = first + ring[n];
+    map.insert(test::single(p.x(), p.y(), p.z()), static_cast<std::uint32_t>(n + 1));
+    ASSERT_EQ(map.size(), n + 2);
+    const MapPoint& m = map.points()[0];
+    if (n + 2 < c.min_normal_neighbours) {
+      EXPECT_EQ(m.planarity, 0.0F) << n;
+    } else {
+      EXPECT_GT(m.planarity, 0.9F) << n;  // the disc is flat: normal along z
+      EXPECT_NEAR(std::abs(m.normal_z), 1.0F, 1e-5F) << n;
+      // Estimated when the 5th point arrived; from then on it has a normal and changes only count.
+      EXPECT_EQ(map.pendingChanges(0), n + 2 - c.min_normal_neighbours) << n;
+    }
+  }
+}
+
+TEST(VoxelMapNormals, ThrottledNormalsStayCloseToExactOnes) {
+  VoxelMapConfig exact_config = refreshEveryChange();
+  exact_config.max_radius = 12.0;
+  VoxelMapConfig throttled_config = exact_config;
+  throttled_config.normal_refresh_changes = 3;
+  VoxelMap exact(exact_config);
+  VoxelMap throttled(throttled_config);
+  for (std::uint32_t f = 0; f < 6; ++f) {
+    for (VoxelMap* map : {&exact, &throttled}) {
+      map->insert(structuredScene(f, static_cast<float>(f)), f);
+      map->removeFarFrom(Eigen::Vector3d(f, 0.0, 0.0));
+    }
+  }
+  ASSERT_EQ(exact.size(), throttled.size());  // normals do not decide what is inserted
+  EXPECT_LT(throttled.normalsComputed(), exact.normalsComputed());
+  // A stale normal misses at most refresh - 1 = 2 changes of its 10 neighbours. This scene is a worst
+  // case (every frame brings fresh random points into every neighbourhood, a real map re-observes the same
+  // surfaces), yet most normals are identical and the rest tilt by a few degrees on average; a throttle
+  // that stopped refreshing would leave the first frame's normals everywhere, off by tens of degrees.
+  std::vector<double> degrees;
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    const MapPoint& a = exact.points()[i];
+    const MapPoint& b = throttled.points()[i];
+    ASSERT_EQ(a.getVector3fMap(), b.getVector3fMap());
+    if (a.planarity == 0.0F) continue;
+    // Points without a normal are re-estimated on every change, exactly as in the exact map.
+    ASSERT_GT(b.planarity, 0.0F) << i;
+    const float cosine = std::min(1.0F, std::abs(a.getNormalVector3fMap().dot(b.getNormalVector3fMap())));
+    degrees.push_back(std::acos(cosine) * 180.0 / M_PI);
+  }
+  ASSERT_GT(degrees.size(), exact.size() / 2);
+  std::sort(degrees.begin(), degrees.end());
+  EXPECT_EQ(degrees[degrees.size() / 2], 0.0);                 // measured: 0
+  EXPECT_LT(degrees[degrees.size() * 9 / 10], 3.0);            // measured: 1.7
+  double sum = 0.0;
+  for (const double d : degrees) sum += d;
+  EXPECT_LT(sum / static_cast<double>(degrees.size()), 2.5);  // measured: 1.2
 }
 
 TEST(VoxelMapNormals, ThreadCountDoesNotChangeTheResult) {

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "swicp/map/voxel_map.hpp"
 #include "voxel_walk.hpp"
@@ -93,6 +94,7 @@ void VoxelMap::markDirty(std::uint32_t index) {
 
 void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
   const auto radius_sq = static_cast<float>(config_.normal_radius * config_.normal_radius);
+  const std::size_t refresh = config_.normal_refresh_changes;
   detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, changed_point, &radius_sq,
                         [&](const Voxel& voxel, float gap_sq) {
                           if (gap_sq > voxel.max_neighbourhood_sq) return;
@@ -100,7 +102,12 @@ void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
                             const float d = (Eigen::Vector3f(e.x, e.y, e.z) - changed_point).squaredNorm();
                             // A point's k nearest change only if the new (or removed) point is not
                             // beyond its farthest one.
-                            if (d <= state_[e.index].neighbourhood_sq) markDirty(e.index);
+                            if (d > state_[e.index].neighbourhood_sq) continue;
+                            PointState& state = state_[e.index];
+                            if (state.changes < std::numeric_limits<std::uint16_t>::max()) ++state.changes;
+                            // A point without a normal may just have reached enough neighbours: always retry.
+                            const bool has_normal = (*cloud_)[e.index].planarity > 0.0F;
+                            if (!has_normal || state.changes >= refresh) markDirty(e.index);
                           }
                         });
 }

@@ -93,6 +93,15 @@ const std::vector<KeySpec>& specs() {
                               : "must lie in [3, normal_neighbours = " + std::to_string(c.normal_neighbours) + "] (got " +
                                     std::to_string(c.min_normal_neighbours) + ")";
                  }});
+    t.push_back({{"normal_refresh_changes", std::to_string(d.normal_refresh_changes),
+                  "a point with a normal is re-estimated once this many neighbours changed since its last estimate"},
+                 [](VoxelMapConfig& c, const std::string& s, const std::string& w) { c.normal_refresh_changes = parseCount(s, w); },
+                 [](const VoxelMapConfig& c) {
+                   return c.normal_refresh_changes >= 1 && c.normal_refresh_changes <= c.normal_neighbours
+                              ? std::string{}
+                              : "must lie in [1, normal_neighbours = " + std::to_string(c.normal_neighbours) + "] (got " +
+                                    std::to_string(c.normal_refresh_changes) + ")";
+                 }});
     return t;
   }();
   return table;

@@ -93,6 +93,7 @@ void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scrat
   // Ties are broken by index, so the neighbourhood does not depend on the order voxels are visited.
   if (guess >= radius || scratch.size() < k) nearestK(p, k, radius, scratch);
   state.neighbourhood_sq = scratch.size() == k ? scratch.back().sq_dist : radius * radius;
+  state.changes = 0;
   if (scratch.size() < config_.min_normal_neighbours) {
     clearNormal(m);
     return;

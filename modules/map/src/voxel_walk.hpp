@@ -44,7 +44,10 @@ inline std::vector<Offset> makeOffsets(int ring) {
   return offsets;
 }
 
-constexpr int kCachedRings = 4;
+// Rings up to 8 cover correspondence searches up to the odometry's largest threshold (5 m) on the
+// finest map voxel allowed by default configs (0.625 m); building and sorting a ring-5 block for every
+// query instead was a fifth of the run time in the first frames, while the threshold is still large.
+constexpr int kCachedRings = 8;
 
 inline const std::vector<Offset>& cachedOffsets(int ring) {
   static const std::array<std::vector<Offset>, kCachedRings + 1> cache = [] {

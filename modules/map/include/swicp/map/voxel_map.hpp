@@ -62,7 +62,7 @@ class VoxelMap {
   /// landing in a full voxel, is not added. The map point nearest to each scan point, when within
   /// reobservation_radius, gains one observation (and one label vote, see label_evidence.hpp) per frame,
   /// and its last_seen becomes `frame`. Normals are then re-estimated only for points whose k-neighbourhood
-  /// changed. Points are processed in the given order, so equal input gives an equal map.
+  /// changed: at once when they have no normal, otherwise after config().normal_refresh_changes changes. Points are processed in the given order, so equal input gives an equal map.
   InsertStats insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame);
 
   /// Drops every point farther than config().max_radius from `center` (one batched pass; returns how
@@ -99,6 +99,9 @@ class VoxelMap {
   /// Fused label evidence of points()[index] (label and probability are also in the MapPoint).
   [[nodiscard]] const LabelEvidence& labelEvidence(std::size_t index) const { return state_[index].labels; }
 
+  /// Neighbourhood changes points()[index] has seen since its normal was last estimated.
+  [[nodiscard]] std::size_t pendingChanges(std::size_t index) const { return state_[index].changes; }
+
   /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are recomputed.
   [[nodiscard]] std::uint64_t normalsComputed() const { return normals_computed_; }
   /// Incremented by every mutation; lets callers cache things derived from the map.
@@ -122,6 +125,8 @@ class VoxelMap {
     /// Squared distance of the farthest neighbour used for the normal (normal_radius² when fewer than
     /// k were found): a new point closer than this changes the neighbourhood.
     float neighbourhood_sq = 0.0F;
+    /// Neighbourhood changes since the last estimate (saturating): see normal_refresh_changes.
+    std::uint16_t changes = 0;
   };
   using Voxels = VoxelTable<Voxel>;
   struct Candidate {

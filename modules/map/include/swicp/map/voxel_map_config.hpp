@@ -24,7 +24,7 @@ struct VoxelMapConfig {
   /// A voxel stops accepting new points once it holds this many.
   std::size_t max_points_per_voxel = 20;
   /// A scan point closer than this to an existing map point is not added; it re-observes that point (m).
-  double min_spacing = 0.1;
+  double min_spacing = 0.2;
   /// A scan point within this distance of a map point counts as a re-observation of the nearest one,
   /// whether or not it is added itself (m). Must lie in [min_spacing, voxel_size].
   double reobservation_radius = 0.5;
@@ -36,6 +36,11 @@ struct VoxelMapConfig {
   double normal_radius = 1.0;
   /// ... and a point with fewer neighbours than this gets normal 0 and planarity 0 (no normal).
   std::size_t min_normal_neighbours = 5;
+  /// A point that has a normal is re-estimated only after this many map points have been added to (or
+  /// removed from) its k-neighbourhood since its last estimate; 1 = after every change. A point without a
+  /// normal is re-estimated after every change. Bounds the staleness of a normal while skipping most of
+  /// the PCAs a dense, steadily re-observed map would otherwise repeat every frame (docs/performance.md).
+  std::size_t normal_refresh_changes = 3;
 
   /// Throws swicp::Error "[map] <key>: <problem>" for the first bad value.
   void validate() const;

@@ -40,8 +40,8 @@ struct OdometrySettings {
 /// The ICP loop (translated into SemanticICP setters by the pipeline).
 struct RegistrationSettings {
   int max_iterations = 30;
-  double translation_epsilon = 1e-4;  // m; stop when the update is smaller
-  double rotation_epsilon = 1e-4;     // rad
+  double translation_epsilon = 1e-3;  // m; stop when the update is smaller (1e-4 cost ~60 % more iterations, no accuracy: docs/performance.md)
+  double rotation_epsilon = 1e-3;     // rad
   double degeneracy_threshold = 1e-2; // relative eigenvalue below which a direction is unconstrained
   int steps_per_iteration = 1;        // Gauss-Newton steps per correspondence search
 };

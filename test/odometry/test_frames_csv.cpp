@@ -32,12 +32,14 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   r.fallback = true;
   r.reason = swicp::odometry::FallbackReason::degenerate;
   r.degenerate = true;
+  r.cpu_ms = 4.25;
   writer.append(r);
   const auto lines = linesOf(file);  // readable while the writer is still open: rows are flushed
   ASSERT_EQ(lines.size(), 2U);
   const auto header = swicp::splitList(lines[0]);
   const auto row = swicp::splitList(lines[1]);
-  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 8U);
+  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 9U);
+  EXPECT_EQ(header.back(), "cpu_ms");  // last, so readers by column position keep working
   EXPECT_EQ(header[5], "weight_structure");
   EXPECT_EQ(header[5 + swicp::kCategoryCount - 1], "weight_void");
   ASSERT_EQ(row.size(), header.size());
@@ -45,6 +47,7 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   EXPECT_EQ(row[5], "12.5");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 1], "1");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 2], "degenerate");
+  EXPECT_EQ(row.back(), "4.250");
   std::filesystem::remove(file);
 }
 

@@ -1,7 +1,9 @@
 #include "swicp/odometry/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <numbers>
 
@@ -9,6 +11,13 @@
 namespace swicp::odometry {
 
 namespace {
+
+/// CPU time of the whole process (every thread) in ms; 0 where the clock is unavailable.
+double processCpuMs() {
+  timespec t{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0) return 0.0;
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 bool insertsOnFallback(FallbackReason reason) {
   // A degenerate scan is consistent with the map, only under-constrained: it keeps the map alive in a
@@ -76,6 +85,7 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
 
 FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = processCpuMs();
   FrameResult result;
   result.frame = frame;
   result.points_in = scan.size();
@@ -119,6 +129,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   started_ = true;
   result.pose = pose_;
   result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.cpu_ms = std::max(0.0, processCpuMs() - cpu_start);
   return result;
 }
 

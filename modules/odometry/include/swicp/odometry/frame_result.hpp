@@ -39,7 +39,8 @@ struct FrameResult {
   std::size_t correspondences = 0;
   int iterations = 0;
   std::array<double, kCategoryCount> category_weight_mass{};  // Σ final weight per scan-label category
-  double runtime_ms = 0.0;
+  double runtime_ms = 0.0;  // wall time of OdometryPipeline::process (scan reading excluded)
+  double cpu_ms = 0.0;      // process CPU time over the same span, all threads: what a loaded machine cannot inflate
   bool fallback = false;
   FallbackReason reason = FallbackReason::none;
   bool degenerate = false;

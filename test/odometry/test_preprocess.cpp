@@ -56,6 +56,25 @@ TEST(VoxelDownsample, IsDeterministicAndBoundedByVoxelCount) {
   EXPECT_GT(a.size(), 100U);
 }
 
+TEST(CropAndDownsample, EqualsCropThenDownsample) {
+  Cloud in;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 20000; ++i) {
+    const float a = static_cast<float>(i) * 0.013F;
+    const float r = 0.5F + static_cast<float>(i % 150);  // 0.5 .. 149.5 m: both range limits bite
+    in.push_back(ScanPoint(r * std::cos(a), r * std::sin(a), 0.01F * static_cast<float>(i % 50), 0,
+                           static_cast<std::uint32_t>(i)));
+    if (i % 997 == 0) in.push_back(ScanPoint(nan, 1.0F, 1.0F));
+  }
+  const Cloud reference = swicp::odometry::voxelDownsample(swicp::odometry::cropRange(in, 2.0, 100.0), 0.8);
+  const Cloud fused = swicp::odometry::cropAndDownsample(in, 2.0, 100.0, 0.8);
+  ASSERT_GT(reference.size(), 1000U);
+  ASSERT_EQ(fused.size(), reference.size());
+  for (std::size_t i = 0; i < fused.size(); ++i) ASSERT_EQ(fused[i].label, reference[i].label) << i;
+  EXPECT_EQ(fused.width, fused.size());
+  EXPECT_TRUE(fused.is_dense);
+}
+
 TEST(Deskew, UndoesConstantVelocityMotion) {
   // Sensor translates 1 m along x per 0.1 s frame and yaws 0.1 rad. A static world point w seen at
   // time t appears at p = T(t)^-1 w; deskewing to t = 0 must give back T(0)^-1 w = w.

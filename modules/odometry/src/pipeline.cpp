@@ -73,12 +73,17 @@ void OdometryPipeline::setFramePeriod(double seconds) {
 OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
                                                        const Eigen::Isometry3d& predicted_motion) const {
   const auto& o = config_.odometry;
-  Cloud cropped = cropRange(scan, o.min_range, o.max_range);
-  if (o.deskew && started_ && hasPointTimes(cropped)) {
-    cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
-  }
   Subsets subsets;
-  subsets.map_points = voxelDownsample(cropped, o.map_voxel_size);
+  // Without times in the scan there are none in its crop either: skip the full-size cropped copy.
+  if (o.deskew && started_ && hasPointTimes(scan)) {
+    Cloud cropped = cropRange(scan, o.min_range, o.max_range);
+    if (hasPointTimes(cropped)) {
+      cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
+    }
+    subsets.map_points = voxelDownsample(cropped, o.map_voxel_size);
+  } else {
+    subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, o.map_voxel_size);
+  }
   subsets.source = voxelDownsample(subsets.map_points, o.registration_voxel_size);
   return subsets;
 }

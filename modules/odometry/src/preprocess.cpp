@@ -3,29 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_set>
+
+#include "swicp/map/voxel_table.hpp"
 
 namespace swicp::odometry {
 
 namespace {
 
-struct VoxelKey {
-  std::int32_t x, y, z;
-  bool operator==(const VoxelKey&) const = default;
-};
-
-struct VoxelKeyHash {
-  std::size_t operator()(const VoxelKey& k) const {
-    // The usual spatial-hash primes (Teschner et al. 2003).
-    return static_cast<std::size_t>((static_cast<std::uint64_t>(k.x) * 73856093U) ^
-                                    (static_cast<std::uint64_t>(k.y) * 19349669U) ^
-                                    (static_cast<std::uint64_t>(k.z) * 83492791U));
-  }
-};
-
 // Clamped so that absurd coordinates cannot overflow the integer cast (undefined behaviour).
 std::int32_t cell(double coordinate, double inv_voxel) {
   return static_cast<std::int32_t>(std::clamp(std::floor(coordinate * inv_voxel), -2.0e9, 2.0e9));
+}
+
+map::VoxelKey keyOf(const ScanPoint& p, double inv_voxel) {
+  return {cell(p.x, inv_voxel), cell(p.y, inv_voxel), cell(p.z, inv_voxel)};
 }
 
 bool isFinite(const ScanPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
@@ -58,19 +49,41 @@ Cloud cropRange(const Cloud& scan, double min_range, double max_range) {
   return out;
 }
 
-Cloud voxelDownsample(const Cloud& scan, double voxel_size) {
+namespace {
+
+/// Keeps the first point of each voxel among those `keep` accepts, in input order. A flat
+/// open-addressing set: std::unordered_set allocated one node per kept point and cleared a bucket
+/// array as large as the scan every frame.
+template <typename Keep>
+Cloud firstPerVoxel(const Cloud& scan, double voxel_size, Keep&& keep) {
   Cloud out = withHeaderOf(scan);
-  std::unordered_set<VoxelKey, VoxelKeyHash> occupied;
-  occupied.reserve(scan.size());
-  out.reserve(scan.size() / 4 + 1);
+  out.reserve(scan.size() / 8 + 1);
+  map::VoxelTable<std::uint8_t> occupied;
   const double inv = 1.0 / voxel_size;
   for (const auto& p : scan) {
-    if (!isFinite(p)) continue;
-    const VoxelKey key{cell(p.x, inv), cell(p.y, inv), cell(p.z, inv)};
-    if (occupied.insert(key).second) out.push_back(p);
+    if (!isFinite(p) || !keep(p)) continue;
+    const std::size_t before = occupied.size();
+    (void)occupied[keyOf(p, inv)];
+    if (occupied.size() != before) out.push_back(p);
   }
   finish(out);
   return out;
+}
+
+}  // namespace
+
+Cloud voxelDownsample(const Cloud& scan, double voxel_size) {
+  return firstPerVoxel(scan, voxel_size, [](const ScanPoint&) { return true; });
+}
+
+Cloud cropAndDownsample(const Cloud& scan, double min_range, double max_range, double voxel_size) {
+  const double min_sq = min_range * min_range;
+  const double max_sq = max_range * max_range;
+  return firstPerVoxel(scan, voxel_size, [&](const ScanPoint& p) {
+    // Same test, in the same precision, as cropRange.
+    const double sq = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
+    return sq >= min_sq && sq <= max_sq;
+  });
 }
 
 bool hasPointTimes(const Cloud& scan) {

@@ -18,6 +18,10 @@ Cloud cropRange(const Cloud& scan, double min_range, double max_range);
 /// exact — an average of a car and a road point would carry neither label honestly.
 Cloud voxelDownsample(const Cloud& scan, double voxel_size);
 
+/// voxelDownsample(cropRange(scan, min_range, max_range), voxel_size) in one pass, without the
+/// full-size intermediate cloud (whose allocation and page faults cost more than the crop itself).
+Cloud cropAndDownsample(const Cloud& scan, double min_range, double max_range, double voxel_size);
+
 /// True when the points carry distinct per-point times (a deskew makes sense).
 bool hasPointTimes(const Cloud& scan);
 

@@ -131,7 +131,7 @@ void lineSide(Builder& b, int road, double side) {
         t += l + (b.rng.chance(0.4) ? b.rng.uniform(2.0, 6.0) : 0.3);
       }
     } else if (u < 0.75) {  // detached houses behind a hedge or fence, trees in the front gardens
-      const bool hedge = b.rng.chance(0.8);
+      const bool hedge = b.rng.chance(0.5);  // SemanticKITTI's suburbs have many fences (7 % of points)
       if (hedge)
         addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(1.4, 3.0), b.rng.uniform(0.8, 1.5), kVegetation,
                Material::foliage, 0.3, 0.45);
@@ -297,8 +297,8 @@ void urbanAgents(Builder& b) {
     lead.t_begin = t0;
     lead.t_end = t0 + b.rng.uniform(15.0, 40.0);
     sc.agents.push_back(lead);
-    if (main.lanes_per_direction >= 2 && b.rng.chance(b.dynamic_stress ? 0.9 : 0.35)) {
-      Agent side = make(b.rng.chance(0.9) ? AgentKind::car : AgentKind::truck, kMovingCar);
+    if (main.lanes_per_direction >= 2 && b.rng.chance(b.dynamic_stress ? 0.9 : 0.25)) {
+      Agent side = make(b.rng.chance(0.95) ? AgentKind::car : AgentKind::truck, kMovingCar);
       if (side.parts.size() == 3 && side.parts[0].half.x() > 0.85F && side.parts[1].half.z() > 1.0F) side.label = kMovingTruck;
       side.motion = AgentMotion::follow_ego;
       side.lateral = sc.ego_lateral + lane;

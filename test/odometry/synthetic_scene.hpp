@@ -97,6 +97,22 @@ inline SyntheticScene corridor() {
   return s;
 }
 
+/// A highway along x: a wide road, guard rails on both sides and a sign every 30 m, the only
+/// features that pin the forward direction.
+inline SyntheticScene highway() {
+  SyntheticScene s;
+  s.add({-100, -15, 0}, {500, 0, 0}, {0, 30, 0}, 40);
+  s.add({-100, -8, 0}, {500, 0, 0}, {0, 0, 0.8}, 51);
+  s.add({-100, 8, 0}, {500, 0, 0}, {0, 0, 0.8}, 51);
+  for (int k = 0; k < 16; ++k) {
+    const double x = -95.0 + 30.0 * k;
+    const double y = (k % 2 == 0) ? 8.5 : -10.5;
+    s.addBox(x, y, 0.4, 0.4, 3.0, 80);
+    s.add({x, y - 0.8, 3.0}, {0, 2.0, 0}, {0, 0, 1.5}, 81);  // a sign board facing the traffic
+  }
+  return s;
+}
+
 /// Sensor 1.8 m above the road, moving along x with a gentle yaw rate.
 inline Eigen::Isometry3d drivePose(std::size_t frame, double step = 1.0, double yaw_rate = 0.005) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();

@@ -211,6 +211,31 @@ TEST(OdometryPipeline, SuddenJumpOfTheSensorIsDetected) {
   EXPECT_TRUE(run.frames[8].pose.matrix().allFinite());
 }
 
+// Starting at 25 m/s with the velocity unknown, on a highway whose forward direction only a few posts
+// pin: from the standing-still prediction ICP settles on part of the motion, and the map then keeps
+// the error. The startup search also tries forward offsets and keeps the best-overlapping solution.
+TEST(OdometryPipeline, StartupSearchFindsTheMotionOfAVehicleAlreadyAtSpeed) {
+  const auto scene = swicp::test::highway();
+  const auto run = [&](double startup_max_speed) {
+    OdometryConfig config = testConfig();
+    config.odometry.startup_max_speed = startup_max_speed;
+    OdometryPipeline pipeline(config, std::nullopt);
+    pipeline.setInitialPose(drivePose(0, 2.5, 0.0));
+    std::vector<FrameResult> frames;
+    for (std::size_t i = 0; i < 8; ++i)
+      frames.push_back(pipeline.process(scene.scan(drivePose(i, 2.5, 0.0), 300 + static_cast<std::uint32_t>(i)), i));
+    return frames;
+  };
+  const auto searched = run(30.0);
+  for (const auto& frame : searched) {
+    EXPECT_FALSE(frame.fallback) << "frame " << frame.frame;
+    EXPECT_LT(translationError(frame.pose, drivePose(frame.frame, 2.5, 0.0)), 0.1) << "frame " << frame.frame;
+  }
+  // Control: without the search the same drive loses most of the first step.
+  const auto standing = run(0.0);
+  EXPECT_GT(translationError(standing[1].pose, drivePose(1, 2.5, 0.0)), 0.5);
+}
+
 TEST(OdometryPipeline, BitIdenticalAcrossThreadCountsAndRuns) {
   const auto poses = [](unsigned threads) {
     OdometryPipeline pipeline(testConfig(), std::nullopt, threads);

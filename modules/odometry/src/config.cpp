@@ -51,6 +51,11 @@ const std::vector<Binding>& bindings() {
        SWICP_FIELD(odometry.max_threshold)},
       {"odometry", "min_motion", 0.0, 10.0, "frames moving less (m) do not update the adaptive threshold",
        SWICP_FIELD(odometry.min_motion)},
+      {"odometry", "startup_max_speed", 0.0, 100.0,
+       "while the velocity is unknown (first frame, map reset) ICP also starts from forward offsets up to this "
+       "speed x scan period, keeping the best point-to-point fit (m/s; 0 = off)",
+       SWICP_FIELD(odometry.startup_max_speed)},
+      {"odometry", "startup_step", 0.05, 10.0, "spacing of the startup offsets (m)", SWICP_FIELD(odometry.startup_step)},
       {"odometry", "min_points", 6, 1e7, "registration subsets smaller than this fall back to the prediction",
        SWICP_FIELD(odometry.min_points)},
       {"odometry", "min_correspondences", 6, 1e7, "fewer weighted correspondences fall back to the prediction",

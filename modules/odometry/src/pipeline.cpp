@@ -114,7 +114,8 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   result.fallback = outcome.reason != FallbackReason::none;
   result.reason = outcome.reason;
   if (!result.fallback) {
-    if (registered) accept(outcome.pose, prediction);
+    // The model error is measured against the guess ICP started from (the startup search's offset).
+    if (registered) accept(outcome.pose, outcome.start);
     pose_ = outcome.pose;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
@@ -140,8 +141,22 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
 
 OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& source, const Eigen::Isometry3d& prediction,
                                                               std::size_t frame, FrameResult& result) {
+  const bool search = !velocity_known_ && config_.odometry.startup_max_speed > 0.0;
+  Registration outcome =
+      search ? registerAtStartup(source, prediction, frame, result) : registerFrom(source, prediction, frame, result);
+  if (outcome.reason == FallbackReason::none) {
+    // Consecutive frames overlap alike; a sudden collapse of the ratio is what a wrong-place scan shows.
+    const double ratio = static_cast<double>(result.correspondences) / static_cast<double>(source.size());
+    inlier_ratio_average_ = inlier_ratio_average_ == 0.0 ? ratio : 0.8 * inlier_ratio_average_ + 0.2 * ratio;
+  }
+  return outcome;
+}
+
+OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& source, const Eigen::Isometry3d& prediction,
+                                                              std::size_t frame, FrameResult& result) {
   Registration outcome;
   outcome.pose = prediction;
+  outcome.start = prediction;
   Cloud aligned;
   try {
     icp_.setInputSource(std::make_shared<Cloud>(source));
@@ -177,12 +192,7 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   // Float registration output: re-orthonormalise the rotation before chaining in double.
   registered.linear() = Eigen::Quaterniond(registered.rotation()).normalized().toRotationMatrix();
   outcome.reason = check(registered, prediction, source.size(), result);
-  if (outcome.reason == FallbackReason::none) {
-    outcome.pose = registered;
-    // Consecutive frames overlap alike; a sudden collapse of the ratio is what a wrong-place scan shows.
-    const double ratio = static_cast<double>(result.correspondences) / static_cast<double>(source.size());
-    inlier_ratio_average_ = inlier_ratio_average_ == 0.0 ? ratio : 0.8 * inlier_ratio_average_ + 0.2 * ratio;
-  }
+  if (outcome.reason == FallbackReason::none) outcome.pose = registered;
   return outcome;
 }
 

@@ -25,6 +25,8 @@ struct OdometrySettings {
   double min_threshold = 0.3;            // m; lower clamp of the adaptive threshold
   double max_threshold = 5.0;            // m; upper clamp of the adaptive threshold
   double min_motion = 0.1;               // m; frames moving less do not update the model error
+  double startup_max_speed = 30.0;       // m/s; velocity unknown: also try forward offsets up to this (0 = off)
+  double startup_step = 0.5;             // m; spacing of those offsets
   int min_points = 100;                  // registration subset smaller than this -> fallback
   int min_correspondences = 50;          // fewer correspondences -> fallback
   double min_inlier_ratio = 0.1;         // correspondences / registered points below this -> fallback

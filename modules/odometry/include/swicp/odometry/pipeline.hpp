@@ -53,6 +53,7 @@ class OdometryPipeline {
   };
   struct Registration {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d start = Eigen::Isometry3d::Identity();  // the guess ICP started from
     FallbackReason reason = FallbackReason::none;
     EIGEN_MAKE_ALIGNED_OPERATOR_NEW
   };
@@ -60,6 +61,15 @@ class OdometryPipeline {
   [[nodiscard]] Subsets preprocess(const Cloud& scan, const Eigen::Isometry3d& predicted_motion) const;
   Registration registerScan(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
                             FrameResult& result);
+  /// One ICP run from `start`, checked against `start`; does not touch the pipeline's state.
+  Registration registerFrom(const Cloud& source, const Eigen::Isometry3d& start, std::size_t frame,
+                            FrameResult& result);
+  /// While the velocity is unknown: ICP from forward offsets too, keeping the best overlap (startup_search.cpp).
+  Registration registerAtStartup(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
+                                 FrameResult& result);
+  /// Σ min(d², cap²) over source points within max_range of the sensor, placed at `pose`; d = distance
+  /// to the nearest map point.
+  [[nodiscard]] double misfit(const Cloud& source, const Eigen::Isometry3d& pose, double cap, double max_range) const;
   [[nodiscard]] FallbackReason check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
                                      std::size_t source_size, const FrameResult& result) const;
   void accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction);

@@ -21,10 +21,12 @@ function(swicp_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   # Eigen's fixed-size vectorisation must match Debian's PCL build: never add -march flags here.
   if(SWICP_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
-    # PUBLIC: whatever links a sanitized static library (a test, or an out-of-tree project against an
-    # installed sanitized build) needs the sanitizer runtimes too.
+    # PUBLIC, so that whatever uses a sanitized library (a test, or an out-of-tree project built against
+    # an installed sanitized package) is compiled and linked the same way: Eigen's aligned_malloc
+    # switches to its hand-made aligned blocks under __SANITIZE_ADDRESS__, so an unsanitized consumer
+    # that frees an Eigen-allocated buffer of ours (e.g. in an inlined destructor) frees a wrong pointer.
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
+                                            -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -2,6 +2,8 @@
 // way its comment says.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <cmath>
 
 #include "swicp/weighting/weight_pipeline.hpp"
@@ -65,7 +67,7 @@ TEST(ShippedConfigs, PresetsRankStructureAboveVehiclesAboveDynamic) {
     std::uint32_t structure, vehicle, dynamic;
   };
   for (const Ids ids : {Ids{"semantickitti", 50, 10, 252}, Ids{"rellis3d", 12, 8, 17}}) {
-    for (const char* preset : {"preset_a", "preset_b", "preset_c", "default"}) {
+    for (const char* preset : {"preset_a", "preset_b", "preset_c"}) {
       const fs::path file = fs::path(SWICP_SOURCE_DIR) / "configs" / ids.ontology / (std::string(preset) + ".ini");
       SCOPED_TRACE(file.string());
       auto pipeline = WeightPipeline::fromConfig(IniDocument::load(file), labels(ids.ontology));
@@ -76,6 +78,31 @@ TEST(ShippedConfigs, PresetsRankStructureAboveVehiclesAboveDynamic) {
       EXPECT_GT(vehicle, dynamic);
       EXPECT_GT(dynamic, 0.0F) << "presets down-weight, they never remove";
     }
+  }
+}
+
+/// The settings of an INI file without its comments and blank lines.
+std::string settingsOf(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const std::string t = trim(line);
+    if (!t.empty() && t[0] != '#' && t[0] != ';') out += t + "\n";
+  }
+  return out;
+}
+
+// default.ini is the outcome of scripts/sweep_presets.sh, so it must be one of the candidates it
+// measured, setting for setting (the comments above it record the measurement).
+TEST(ShippedConfigs, DefaultIsOneOfTheMeasuredCandidates) {
+  for (const char* ontology : {"semantickitti", "rellis3d"}) {
+    const fs::path dir = fs::path(SWICP_SOURCE_DIR) / "configs" / ontology;
+    SCOPED_TRACE(ontology);
+    const std::string chosen = settingsOf(dir / "default.ini");
+    int matches = 0;
+    for (const char* candidate : {"uniform", "hard_filter", "preset_a", "preset_b", "preset_c"})
+      matches += settingsOf(dir / (std::string(candidate) + ".ini")) == chosen ? 1 : 0;
+    EXPECT_EQ(matches, 1);
   }
 }
 

@@ -10,6 +10,9 @@ SWICP_JOBS="${SWICP_JOBS:-$(nproc)}"
 # ccache hashes absolute paths unless told the tree root: with this, a fresh clone in another folder
 # (every CI run) reuses the objects an earlier clone compiled.
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-${SWICP_ROOT}}"
+# Builds with debug info (the asan preset) would still hash the absolute build folder; the price of not
+# hashing it is that cached objects may name another clone's folder in their debug info.
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 # Package -> a file it installs, so the check needs no apt database queries.
 SWICP_PACKAGES=(

@@ -102,8 +102,8 @@ void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
                             const float d = (Eigen::Vector3f(e.x, e.y, e.z) - changed_point).squaredNorm();
                             // A point's k nearest change only if the new (or removed) point is not
                             // beyond its farthest one.
-                            if (d > state_[e.index].neighbourhood_sq) continue;
                             PointState& state = state_[e.index];
+                            if (d > state.neighbourhood_sq) continue;
                             if (state.changes < std::numeric_limits<std::uint16_t>::max()) ++state.changes;
                             // A point without a normal may just have reached enough neighbours: always retry.
                             const bool has_normal = (*cloud_)[e.index].planarity > 0.0F;

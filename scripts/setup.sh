@@ -21,6 +21,13 @@ SWICP_PACKAGES=(
   "libflann-dev:/usr/include/flann/flann.hpp" "libboost-program-options-dev:/usr/include/boost/program_options.hpp"
   "libgtest-dev:/usr/include/gtest/gtest.h" "libgmock-dev:/usr/include/gmock/gmock.h"
   "libbenchmark-dev:/usr/include/benchmark/benchmark.h" "ccache:/usr/bin/ccache"
+  # Python bindings (python/) and the experiment tools: Debian's interpreter is the one with numpy.
+  "python3-dev:/usr/include/python3.11/Python.h" "pybind11-dev:/usr/include/pybind11/pybind11.h"
+  "python3-numpy:/usr/lib/python3/dist-packages/numpy/__init__.py"
+  "python3-scipy:/usr/lib/python3/dist-packages/scipy/__init__.py"
+  "python3-pytest:/usr/lib/python3/dist-packages/pytest/__init__.py"
+  # swicp_sweep's backends: GNU parallel, and a one-node Slurm the tests start on localhost.
+  "parallel:/usr/bin/parallel" "slurm-wlm:/usr/sbin/slurmctld" "munge:/usr/sbin/munged"
 )
 
 swicp_missing_packages() {

@@ -1,0 +1,46 @@
+"""`run`: the pending (and previously failed) jobs on a backend, then the failures with their logs."""
+import os
+import sys
+
+from . import layout
+from .backends import BACKENDS
+from .errors import EXIT_FAILED_JOBS
+from .fileio import read_json
+from .progress import Progress
+
+
+def command_run(args):
+    sweep = os.path.abspath(args.sweep)
+    layout.load_plan(sweep)
+    jobs = layout.load_jobs(sweep)
+    todo = [job for job in jobs if layout.job_state(sweep, job) != "done"]
+    print(f"swicp_sweep: {len(jobs)} jobs, {len(jobs) - len(todo)} done already, {len(todo)} to run "
+          f"({args.backend} backend)", flush=True)
+    if todo:
+        with Progress(sweep, jobs, interval=args.progress_interval):
+            BACKENDS[args.backend](sweep, [job["id"] for job in todo], args)
+    return report_outcome(sweep, jobs, args.backend, [job["id"] for job in todo])
+
+
+def report_outcome(sweep, jobs, backend, submitted):
+    """Lists every job that did not finish, with its log; non-zero exit when there is one."""
+    unfinished = [job for job in jobs if layout.job_state(sweep, job) != "done"]
+    for job in unfinished:
+        print(f"swicp_sweep: FAILED {job['id']}: {_reason(sweep, job, backend, submitted)}", file=sys.stderr)
+    if unfinished:
+        print(f"swicp_sweep: {len(unfinished)} of {len(jobs)} jobs failed; fix and run again "
+              f"(finished jobs are kept)", file=sys.stderr)
+        return EXIT_FAILED_JOBS
+    print(f"swicp_sweep: all {len(jobs)} jobs done")
+    return 0
+
+
+def _reason(sweep, job, backend, submitted):
+    marker = layout.failed_marker(sweep, job["id"])
+    if os.path.isfile(marker):
+        failure = read_json(marker)
+        return f"{failure.get('error', 'failed')}; log {failure.get('log', layout.log_file(sweep, job['id']))}"
+    if backend == "slurm" and job["id"] in submitted:
+        task = submitted.index(job["id"])
+        return f"no result (task killed?); Slurm log {os.path.join(sweep, 'slurm', f'task_{task}.log')}"
+    return f"no result; log {layout.log_file(sweep, job['id'])}"

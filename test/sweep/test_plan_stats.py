@@ -1,0 +1,141 @@
+"""Plan expansion, the spec grammar, and the statistics checked against scipy."""
+import math
+import os
+import random
+
+import pytest
+import scipy.stats
+
+from conftest import read_jobs
+from swicp_sweep import specs, stats
+from swicp_sweep.errors import SweepError
+from swicp_sweep.plan import parse_seeds
+
+KITTI_05 = os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data", "kitti_gt_poses", "05.txt")
+
+
+def test_plan_expands_sequences_seeds_and_configs(sweep_tool, tmp_path):
+    sweep = tmp_path / "sweep"
+    result = sweep_tool("plan", sweep, "--sequences", "sim:urban:frames=20", "sim:offroad:frames=30:seed=5",
+                        "--configs", "uniform", "preset_a+stage.class_weight.vehicle=0.2",
+                        "--seeds", "21-23", "--set", "odometry.max_iterations=12")
+    jobs = read_jobs(sweep)
+    # urban: 3 seeds x 2 configs; offroad has its own seed: 1 x 2 configs
+    assert len(jobs) == 8, result.stdout
+    assert sorted({(j["scenario"], j["seed"]) for j in jobs}) == [
+        ("offroad", 5), ("urban", 21), ("urban", 22), ("urban", 23)]
+    ids = [j["id"] for j in jobs]
+    assert len(set(ids)) == len(ids)
+    preset = next(j for j in jobs if j["scenario"] == "offroad" and j["config"].startswith("preset_a"))
+    assert preset["config_file"].endswith(os.path.join("rellis3d", "preset_a.ini"))
+    assert preset["overrides"] == ["odometry.max_iterations=12", "stage.class_weight.vehicle=0.2"]
+    urban = next(j for j in jobs if j["scenario"] == "urban" and j["config"] == "uniform")
+    assert urban["config_file"].endswith(os.path.join("semantickitti", "uniform.ini"))
+
+
+def test_plan_errors_are_one_line_and_name_the_problem(sweep_tool, tmp_path):
+    cases = [
+        (["sim:forest:frames=3"], "unknown scenario 'forest'"),
+        (["sim:urban"], "frames="),
+        (["sim:urban:frames=x"], "frames= must be a non-negative integer"),
+        (["sim:urban:frames=5:colour=red"], "'colour=red' is not key=value"),
+        (["/no/such/folder"], "/no/such/folder: not a sequence folder"),
+    ]
+    for sequences, message in cases:
+        result = sweep_tool("plan", tmp_path / "s", "--sequences", *sequences, "--configs", "uniform",
+                            "--seeds", "1", check=False)
+        assert result.returncode == 2, (sequences, result.stderr)
+        assert message in result.stderr and result.stderr.count("\n") == 1, result.stderr
+    missing = sweep_tool("plan", tmp_path / "s", "--sequences", "sim:urban:frames=3", "--configs", "nonexistent",
+                         "--seeds", "1", check=False)
+    assert missing.returncode == 2 and "semantickitti/nonexistent.ini: config not found" in missing.stderr
+    twice = sweep_tool("plan", tmp_path / "s", "--sequences", "sim:urban:frames=3", "sim:urban:frames=4",
+                       "--configs", "uniform", "--seeds", "1", check=False)
+    assert twice.returncode == 2 and "name=LABEL" in twice.stderr
+
+
+def test_seed_lists_and_ranges():
+    assert parse_seeds("21-23,101") == [21, 22, 23, 101]
+    with pytest.raises(SweepError):
+        parse_seeds("a-3")
+
+
+@pytest.mark.skipif(not os.path.isfile(KITTI_05), reason="../shared/data/kitti_gt_poses/05.txt not available")
+def test_length_gives_the_frames_for_one_segment_along_a_kitti_trajectory():
+    spec = specs.parse_spec(f"sim:urban:trajectory={KITTI_05}:length=800")
+    positions = specs.read_kitti_positions(KITTI_05)
+    travelled = sum(math.dist(positions[i], positions[i - 1]) for i in range(1, spec["frames"]))
+    before = sum(math.dist(positions[i], positions[i - 1]) for i in range(1, spec["frames"] - 1))
+    assert before <= 800 < travelled  # the last frame is the first past 800 m, as a KITTI segment needs
+    assert spec["label"] == "urban-05"
+    capped = specs.parse_spec(f"sim:urban:trajectory={KITTI_05}:length=1e9")
+    assert capped["frames"] == len(positions)
+
+
+def test_cache_key_differs_for_every_simulator_argument():
+    base = specs.with_seed(specs.parse_spec("sim:urban:frames=10"), 1)
+    keys = {specs.cache_key(base)}
+    for variant in ("sim:urban:frames=11", "sim:urban:frames=10:sensor=vlp32", "sim:urban:frames=10:labels=gt",
+                    "sim:urban:frames=10:ideal-sensor=1", "sim:highway:frames=10"):
+        keys.add(specs.cache_key(specs.with_seed(specs.parse_spec(variant), 1)))
+    keys.add(specs.cache_key(specs.with_seed(specs.parse_spec("sim:urban:frames=10"), 2)))
+    assert len(keys) == 7
+
+
+def _differences(rng, n, shift, ties=False, zeros=0):
+    values = [rng.gauss(shift, 1.0) for _ in range(n)]
+    if ties:
+        values = [round(v, 1) for v in values]
+    return values[: n - zeros] + [0.0] * zeros
+
+
+@pytest.mark.parametrize("n,shift", [(1, 0.5), (5, 0.0), (8, 1.0), (10, 0.3), (12, -0.8), (30, 0.2), (50, 0.4)])
+def test_exact_signed_rank_p_matches_scipy(n, shift):
+    rng = random.Random(n)
+    for _ in range(5):
+        d = _differences(rng, n, shift)
+        ours = stats.signed_rank_test(d)
+        theirs = scipy.stats.wilcoxon(d)
+        assert ours["method"] == "exact"
+        assert ours["statistic"] == pytest.approx(theirs.statistic)
+        assert ours["p_value"] == pytest.approx(theirs.pvalue, rel=1e-9, abs=1e-15)
+
+
+@pytest.mark.parametrize("n,shift,ties,zeros", [(60, 0.2, False, 0), (120, -0.1, False, 0), (20, 0.5, True, 0),
+                                                 (15, 0.3, False, 3), (40, 0.0, True, 5)])
+def test_normal_signed_rank_p_matches_scipy_with_ties_and_zeros(n, shift, ties, zeros):
+    rng = random.Random(1000 + n)
+    d = _differences(rng, n, shift, ties, zeros)
+    ours = stats.signed_rank_test(d)
+    theirs = scipy.stats.wilcoxon(d, method="approx")  # zeros dropped ('wilcox'), tie-corrected variance
+    assert ours["method"] == "normal"
+    assert ours["n"] == sum(1 for v in d if v != 0) <= n - zeros
+    assert ours["statistic"] == pytest.approx(theirs.statistic)
+    assert ours["p_value"] == pytest.approx(theirs.pvalue, rel=1e-9)
+
+
+def test_bootstrap_interval_is_deterministic_and_sensible():
+    rng = random.Random(3)
+    values = [rng.gauss(-0.05, 0.02) for _ in range(12)]
+    low, high = stats.bootstrap_mean_ci(values)
+    assert (low, high) == stats.bootstrap_mean_ci(values)  # seeded: the same report every time
+    assert low < stats.mean(values) < high < 0
+    # The percentile interval is close to the normal-theory one for a mean of 12 normal values.
+    se = stats.mean([(v - stats.mean(values)) ** 2 for v in values]) ** 0.5 / len(values) ** 0.5
+    assert high - low == pytest.approx(2 * 1.96 * se, rel=0.25)
+    assert stats.bootstrap_mean_ci([0.1] * 5) == pytest.approx((0.1, 0.1))
+
+
+def test_verdicts_follow_the_interval():
+    baseline = {s: 1.0 for s in range(10)}
+    better = {s: 0.9 + 0.005 * (s % 3) for s in range(10)}
+    worse = {s: 1.1 + 0.005 * (s % 3) for s in range(10)}
+    mixed = {s: 1.0 + (0.05 if s % 2 else -0.05) for s in range(10)}
+    assert stats.compare(better, baseline)["verdict"] == "improves"
+    assert stats.compare(worse, baseline)["verdict"] == "worse"
+    assert stats.compare(mixed, baseline)["verdict"] == "no significant difference"
+    assert stats.compare({1: 0.9}, {1: 1.0})["verdict"] == "too few seeds"
+    result = stats.compare(better, baseline)
+    assert result["mean"] == pytest.approx(stats.mean([better[s] - 1.0 for s in range(10)]))
+    assert result["p_value"] == pytest.approx(scipy.stats.wilcoxon([better[s] - 1.0 for s in range(10)],
+                                                                   method="approx").pvalue)

@@ -63,3 +63,18 @@ def test_a_failing_job_is_reported_with_its_log_and_retried(sweep_tool, tmp_path
     refused = sweep_tool("report", sweep, check=False)
     assert refused.returncode == 1
     assert f"missing result {failing['id']}" in refused.stderr and "--partial" in refused.stderr
+
+
+def test_report_reads_real_outputs_of_short_runs(sweep_tool, tmp_path, shared_cache):
+    """15 frames have no 100 m KITTI segment: the tables say n/a, the per-frame plots are still drawn."""
+    sweep = tmp_path / "sweep"
+    _plan(sweep_tool, sweep, shared_cache, "uniform", "preset_c", seeds="1")
+    sweep_tool("run", sweep, "-j", "2")
+    text = sweep_tool("report", sweep).stdout
+    assert "| uniform | n/a | n/a |" in text
+    plots = sorted(os.listdir(sweep / "report" / "plots"))
+    assert plots == ["urban_runtime.svg", "urban_trajectory.svg", "urban_weight_mass.svg"]
+    weight_plot = (sweep / "report" / "plots" / "urban_weight_mass.svg").read_text()
+    assert "structure" in weight_plot and "road" in weight_plot
+    csv_rows = (sweep / "report" / "runs.csv").read_text().splitlines()
+    assert len(csv_rows) == 3 and csv_rows[1].split(",")[:3] == ["urban", "1", "uniform"]

@@ -1,4 +1,4 @@
-"""Command line: plan, run, run-job, status, report (docs/sweep.md)."""
+"""Command line: plan, run, run-job, status, report, and all (= plan + run + report; docs/sweep.md)."""
 import argparse
 import os
 import sys
@@ -7,12 +7,7 @@ from .errors import SweepError
 from . import jobrun, layout, plan, report, run
 
 
-def _parser():
-    parser = argparse.ArgumentParser(prog="swicp_sweep", description="multi-run swicp_odometry experiments")
-    commands = parser.add_subparsers(dest="command", required=True)
-
-    p = commands.add_parser("plan", help="write the job list: sequences x seeds x configs")
-    p.add_argument("sweep", help="sweep folder (created)")
+def _add_plan_options(p):
     p.add_argument("--sequences", nargs="+", required=True, metavar="SPEC",
                    help="sim:SCENARIO[:key=value...] or a sequence folder")
     p.add_argument("--configs", nargs="+", required=True, metavar="CONFIG",
@@ -24,33 +19,51 @@ def _parser():
     p.add_argument("--cache", help="folder of simulated sequences, shareable between sweeps (default SWEEP/sequences)")
     p.add_argument("--threads", type=int, default=1, help="swicp_odometry --threads per job (default 1)")
 
+
+def _add_run_options(p):
+    p.add_argument("--backend", choices=("local", "parallel", "slurm"), default="local")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                   help="jobs at a time (local/parallel; slurm: array throttle %%K), default nproc")
+    p.add_argument("--sshloginfile", help="parallel: hosts to run on (GNU parallel --sshloginfile)")
+    p.add_argument("--partition", help="slurm: partition")
+    p.add_argument("--time", help="slurm: time limit per task, e.g. 01:00:00")
+    p.add_argument("--sbatch-args", help="slurm: extra sbatch arguments, one string")
+    p.add_argument("--progress-interval", type=float, default=2.0, help="seconds between progress checks")
+
+
+def _add_report_options(p, with_configs=True):
+    p.add_argument("--out", help="report folder (default SWEEP/report)")
+    p.add_argument("--train-seeds", help="choose the best config per scenario on these seeds")
+    p.add_argument("--test-seeds", help="report on these (held-out) seeds only")
+    if with_configs:
+        p.add_argument("--configs", nargs="+", help="rows to show, in this order (uniform, hard_filter first)")
+    p.add_argument("--baseline", default="uniform", help="config the statistics compare against")
+    p.add_argument("--partial", action="store_true", help="report even though some jobs have no result")
+    p.add_argument("--no-plots", action="store_true")
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="swicp_sweep", description="multi-run swicp_odometry experiments")
+    commands = parser.add_subparsers(dest="command", required=True)
+    p = commands.add_parser("plan", help="write the job list: sequences x seeds x configs")
+    p.add_argument("sweep", help="sweep folder (created)")
+    _add_plan_options(p)
     r = commands.add_parser("run", help="run the unfinished jobs")
     r.add_argument("sweep")
-    r.add_argument("--backend", choices=("local", "parallel", "slurm"), default="local")
-    r.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
-                   help="jobs at a time (local/parallel; slurm: array throttle %%K), default nproc")
-    r.add_argument("--sshloginfile", help="parallel: hosts to run on (GNU parallel --sshloginfile)")
-    r.add_argument("--partition", help="slurm: partition")
-    r.add_argument("--time", help="slurm: time limit per task, e.g. 01:00:00")
-    r.add_argument("--sbatch-args", help="slurm: extra sbatch arguments, one string")
-    r.add_argument("--progress-interval", type=float, default=2.0, help="seconds between progress checks")
-
+    _add_run_options(r)
     j = commands.add_parser("run-job", help="run one job (what the backends' workers call)")
     j.add_argument("sweep")
     j.add_argument("job", help="job id or line index in jobs.jsonl")
-
     s = commands.add_parser("status", help="count done/failed/pending jobs and list the failed ones")
     s.add_argument("sweep")
-
     t = commands.add_parser("report", help="tables and plots from the finished jobs")
     t.add_argument("sweep")
-    t.add_argument("--out", help="report folder (default SWEEP/report)")
-    t.add_argument("--train-seeds", help="choose the best config per scenario on these seeds")
-    t.add_argument("--test-seeds", help="report on these (held-out) seeds only")
-    t.add_argument("--configs", nargs="+", help="rows to show, in this order (uniform, hard_filter first)")
-    t.add_argument("--baseline", default="uniform", help="config the statistics compare against")
-    t.add_argument("--partial", action="store_true", help="report even though some jobs have no result")
-    t.add_argument("--no-plots", action="store_true")
+    _add_report_options(t)
+    a = commands.add_parser("all", help="plan, run and report in one command (one table = one command)")
+    a.add_argument("sweep")
+    _add_plan_options(a)
+    _add_run_options(a)
+    _add_report_options(a, with_configs=False)
     return parser
 
 
@@ -66,8 +79,17 @@ def command_status(args):
     return 0 if counts["done"] == len(jobs) else 1
 
 
+def command_all(args):
+    plan.command_plan(args)
+    status = run.command_run(args)
+    if status != 0:
+        return status
+    args.configs = None  # the report shows every planned config
+    return report.command_report(args)
+
+
 COMMANDS = {"plan": plan.command_plan, "run": run.command_run, "run-job": jobrun.command_run_job,
-            "status": command_status, "report": report.command_report}
+            "status": command_status, "report": report.command_report, "all": command_all}
 
 
 def main(argv=None):

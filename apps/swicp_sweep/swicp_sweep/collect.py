@@ -40,7 +40,8 @@ def metrics_record(metrics):
     return {"has_segments": bool(kitti["has_segments"]), "segments": kitti["segment_count"],
             "t_err": kitti["translation_percent"], "r_err": kitti["rotation_deg_per_100m"],
             "per_length": kitti["per_length"], "path_m": metrics["path_length_m"],
-            "ate_m": metrics["ate"]["position_m"]["rmse"]}
+            "ate_m": metrics["ate"]["position_m"]["rmse"], "rpe_m": metrics.get("rpe", {}).get(
+                "translation_m", {}).get("rmse")}
 
 
 def load_results(sweep):

@@ -1,4 +1,5 @@
 """`plan`: sequences (or simulator specs) x seeds x configs, plus overrides, written as the job list."""
+import hashlib
 import json
 import os
 import re
@@ -44,8 +45,12 @@ def _job(sequence, config, overrides, config_dirs):
     seed = sequence.get("seed")
     config_file = configs_mod.resolve_config_file(config, sequence["ontology"], config_dirs)
     job_id = _safe(f"{sequence['label']}" + (f"_s{seed}" if seed is not None else "") + f"_{config['label']}")
+    # The config's content is part of the job: editing a preset re-runs its jobs on the next plan + run.
+    with open(config_file, "rb") as f:
+        config_sha1 = hashlib.sha1(f.read()).hexdigest()
     return {"id": job_id, "scenario": sequence["label"], "seed": seed, "config": config["label"],
-            "config_file": config_file, "overrides": list(overrides) + config["overrides"], "sequence": sequence}
+            "config_file": config_file, "config_sha1": config_sha1,
+            "overrides": list(overrides) + config["overrides"], "sequence": sequence}
 
 
 def _check_unique(jobs):

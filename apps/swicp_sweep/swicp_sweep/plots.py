@@ -6,12 +6,11 @@ from . import collect, specs, svgplot
 CATEGORIES = ("structure", "road", "ground", "vegetation", "vehicle", "dynamic", "void")
 
 
-def top_view(positions):
-    """(horizontal, vertical) pairs, dropping the axis along which the path varies least (the height)."""
+def top_view_axes(positions):
+    """The two axes kept in a top view: the one along which the path varies least (the height) is dropped."""
     spans = [max(p[a] for p in positions) - min(p[a] for p in positions) for a in range(3)]
     dropped = spans.index(min(spans))
-    kept = [a for a in range(3) if a != dropped]
-    return [(p[kept[0]], p[kept[1]]) for p in positions], "xyz"[kept[0]], "xyz"[kept[1]]
+    return [a for a in range(3) if a != dropped]
 
 
 def trajectory_plot(path, title, ground_truth_file, estimates):
@@ -19,11 +18,10 @@ def trajectory_plot(path, title, ground_truth_file, estimates):
     estimated = [(name, specs.read_kitti_positions(file)) for name, file in estimates]
     count = min(len(p) for _, p in estimated)
     truth = specs.read_kitti_positions(ground_truth_file)[:count]
-    _, h_axis, v_axis = top_view(truth)
-    kept = ["xyz".index(h_axis), "xyz".index(v_axis)]
-    series = [("ground truth", [(p[kept[0]], p[kept[1]]) for p in truth])]
-    series += [(name, [(p[kept[0]], p[kept[1]]) for p in positions]) for name, positions in estimated]
-    svgplot.line_chart(path, title, f"{h_axis} [m]", f"{v_axis} [m]", series, equal_aspect=True)
+    h, v = top_view_axes(truth)
+    series = [("ground truth", [(p[h], p[v]) for p in truth])]
+    series += [(name, [(p[h], p[v]) for p in positions]) for name, positions in estimated]
+    svgplot.line_chart(path, title, f"{'xyz'[h]} [m]", f"{'xyz'[v]} [m]", series, equal_aspect=True)
 
 
 def drift_plot(path, title, runs_by_config, column):

@@ -7,6 +7,8 @@ from . import collect, plots, stats, tables
 from .errors import SweepError, EXIT_FAILED_JOBS
 from .plan import parse_seeds
 
+MAX_RUN_ROWS = 60  # above this the per-run table is left to runs.csv
+
 
 def _seed_set(text):
     return set(parse_seeds(text)) if text else None
@@ -60,13 +62,17 @@ def command_report(args):
     scenarios = list(dict.fromkeys(r["job"]["scenario"] for r in runs))
     choices = choose_on_training(runs, scenarios, configs, train) if train else []
     reported = [r for r in runs if test is None or r["job"]["seed"] is None or r["job"]["seed"] in test]
+    note = ""
     if train and test is None:
-        reported = [r for r in reported if r["job"]["seed"] is None or r["job"]["seed"] not in train]
+        held_out = [r for r in reported if r["job"]["seed"] is None or r["job"]["seed"] not in train]
+        # A selection-only sweep (all seeds are training seeds) shows the training runs, and says so.
+        reported, note = (held_out, "") if held_out else (reported, "No held-out seeds: the tables show the "
+                                                                    "training seeds themselves.\n")
     if not reported:
         raise SweepError(f"{sweep}: no finished run matches the seeds asked for")
     out = os.path.abspath(args.out or os.path.join(sweep, "report"))
     os.makedirs(out, exist_ok=True)
-    text = _markdown(sweep, reported, configs, scenarios, choices, missing, args, out)
+    text = _markdown(sweep, reported, configs, scenarios, choices, missing, args, out, note)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
     _write_csv(os.path.join(out, "runs.csv"), reported)
@@ -75,15 +81,24 @@ def command_report(args):
     return 0
 
 
-def _markdown(sweep, runs, configs, scenarios, choices, missing, args, out):
+def _markdown(sweep, runs, configs, scenarios, choices, missing, args, out, note=""):
     seeds = sorted({r["job"]["seed"] for r in runs if r["job"]["seed"] is not None})
     parts = [f"# swicp_sweep report: {sweep}\n",
              f"Seeds reported: {', '.join(map(str, seeds)) or 'none (real sequences)'}"
-             + (f"; configs chosen on training seeds {args.train_seeds}" if choices else "") + ".\n"]
+             + (f"; configs chosen on training seeds {args.train_seeds}" if choices else "") + ".\n" + note]
     if missing:
         parts.append("**Missing results** (not in any table): " + ", ".join(j["id"] for j in missing) + "\n")
     parts.append("## Drift: rotation °/100 m / translation %, KITTI segments pooled over seeds (best in bold)\n")
     parts.append(tables.paper_table(runs, configs, scenarios))
+    seeded = [s for s in scenarios if any(r["job"]["seed"] is not None for r in runs if r["job"]["scenario"] == s)]
+    if seeded:
+        parts.append("\n## Per seed: t_err % (lowest mean in bold)\n")
+        parts.append("\n".join(tables.per_seed_table(runs, s, configs) for s in seeded))
+    if len(runs) <= MAX_RUN_ROWS:
+        parts.append("\n## Runs\n")
+        parts.append(tables.runs_table(runs, configs))
+    else:
+        parts.append(f"\n{len(runs)} runs: every number of every run is in runs.csv.\n")
     if choices:
         parts.append("\n## Chosen on the training seeds (lowest mean t_err), reported above on held-out seeds\n")
         parts.append(tables.selection_table(choices))

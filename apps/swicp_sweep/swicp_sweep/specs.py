@@ -6,7 +6,7 @@ Grammar (docs/sweep.md):
         frames=N        number of scans (10 Hz)
         trajectory=F    drive along these KITTI camera-frame poses
         length=M        with trajectory=: as many frames as reach M metres of path (capped at the file)
-        sensor=S, labels=gt|predicted, ideal-sensor=1, skew=1   passed to swicp_simulate
+        sensor=S, labels=gt|predicted, platform=P, rate=HZ, ideal-sensor=1, skew=1   passed to swicp_simulate
         name=LABEL      column label (default SCENARIO, or SCENARIO-<trajectory stem>)
     PATH                a sequence folder on disk (KITTI/SemanticKITTI, RELLIS-3D, PCD); run once, no seed
 """
@@ -18,7 +18,8 @@ import os
 from .errors import SweepError
 
 SCENARIOS = ("urban", "urban-dynamic", "highway", "offroad")
-SIM_KEYS = ("seed", "frames", "trajectory", "length", "sensor", "labels", "ideal-sensor", "skew", "name")
+PASSED_KEYS = ("sensor", "labels", "platform", "rate")  # handed to swicp_simulate as --KEY VALUE
+SIM_KEYS = ("seed", "frames", "trajectory", "length", "ideal-sensor", "skew", "name") + PASSED_KEYS
 INT_KEYS = ("seed", "frames")
 FLAG_KEYS = ("ideal-sensor", "skew")
 
@@ -139,7 +140,7 @@ def cache_key(spec):
     parts = [spec["scenario"], f"s{spec['seed']}", f"f{spec['frames']}"]
     if "trajectory" in spec:
         parts.append("traj-" + os.path.splitext(os.path.basename(spec["trajectory"]))[0])
-    for key in ("sensor", "labels"):
+    for key in PASSED_KEYS:
         if key in spec:
             parts.append(f"{key}-{spec[key]}")
     for key in FLAG_KEYS:
@@ -155,7 +156,7 @@ def simulate_arguments(spec, out):
             "--out", out]
     if "trajectory" in spec:
         args += ["--trajectory", spec["trajectory"]]
-    for key in ("sensor", "labels"):
+    for key in PASSED_KEYS:
         if key in spec:
             args += ["--" + key, spec[key]]
     for key in FLAG_KEYS:

@@ -69,6 +69,50 @@ def selection_table(choices):
     return "\n".join(lines) + "\n"
 
 
+def _mean(values):
+    values = [v for v in values if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def _fmt(value, digits=3):
+    return "n/a" if value is None else f"{value:.{digits}f}"
+
+
+def per_seed_table(runs, scenario, configs):
+    """One scenario: t_err per seed, the means over seeds (lowest mean t_err in bold), fallbacks."""
+    mine = [r for r in runs if r["job"]["scenario"] == scenario]
+    seeds = sorted({r["job"]["seed"] for r in mine})
+    lines = [f"| {scenario} | " + " | ".join(f"seed {s}" for s in seeds)
+             + " | mean t_err % | mean r_err °/100 m | mean ATE m | fallbacks |", "|---|" + "---|" * (len(seeds) + 4)]
+    rows = []
+    for config in configs:
+        by_seed = {r["job"]["seed"]: r for r in mine if r["job"]["config"] == config}
+        if by_seed:
+            rows.append((config, by_seed, _mean([by_seed[s]["t_err"] for s in seeds if s in by_seed])))
+    best = min((m for _, _, m in rows if m is not None), default=None)
+    for config, by_seed, mean_t in rows:
+        cells = [_fmt(by_seed[s]["t_err"]) if s in by_seed else "missing" for s in seeds]
+        runs_of = list(by_seed.values())
+        cells += [_bold_if(_fmt(mean_t), mean_t is not None and _fmt(mean_t) == _fmt(best)),
+                  _fmt(_mean([r["r_err"] for r in runs_of])), _fmt(_mean([r["ate_m"] for r in runs_of])),
+                  str(sum(r["fallbacks"] for r in runs_of))]
+        lines.append(f"| {config} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def runs_table(runs, configs):
+    """Every run: the long-run table (path, segments, drift, ATE, RPE, fallbacks, median CPU per frame)."""
+    lines = ["| sequence | seed | config | path m | segments | t_err % | r_err °/100 m | ATE rmse m | RPE rmse m "
+             "| fallbacks | median CPU ms/frame |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    order = {c: i for i, c in enumerate(configs)}
+    for r in sorted(runs, key=lambda r: (r["job"]["scenario"], r["job"]["seed"] or 0, order[r["job"]["config"]])):
+        job = r["job"]
+        lines.append(f"| {job['scenario']} | {job['seed'] if job['seed'] is not None else '-'} | {job['config']} | "
+                     f"{r['path_m']:.0f} | {r['segments']} | {_fmt(r['t_err'])} | {_fmt(r['r_err'])} | "
+                     f"{_fmt(r['ate_m'])} | {_fmt(r['rpe_m'], 4)} | {r['fallbacks']} | {_fmt(r['median_cpu_ms'], 1)} |")
+    return "\n".join(lines) + "\n"
+
+
 def runs_csv_rows(runs):
     header = ["scenario", "seed", "config", "t_err_percent", "r_err_deg_per_100m", "segments", "path_m", "ate_m",
               "frames", "fallbacks", "median_cpu_ms", "output"]

@@ -4,9 +4,6 @@ import sys
 
 from .errors import SweepError
 
-EXECUTABLES = ("swicp_odometry", "swicp_simulate", "swicp_eval")
-
-
 def default_bin_dir():
     """The folder of the swicp_sweep launcher: <build>/apps in the build tree, bin/ when installed."""
     launcher = os.environ.get("SWICP_SWEEP_LAUNCHER")

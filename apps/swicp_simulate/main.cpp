@@ -58,11 +58,17 @@ int main(int argc, char** argv) {
   std::string confusion;
   long render_frame = 0;
   std::string class_stats;
+  std::string platform = "car";
   desc.add_options()("help,h", "this help")                                                          //
       ("scenario", po::value(&opt.scenario)->required(), "urban | urban-dynamic | highway | offroad")  //
-      ("frames", po::value(&frames)->required(), "number of scans (10 Hz)")                            //
+      ("frames", po::value(&frames)->required(), "number of scans (at --rate)")                            //
       ("seed", po::value(&seed)->default_value(1), "random seed (same seed, same bytes)")             //
       ("out", po::value(&out)->required(), "output sequence folder")                                   //
+      ("platform", po::value(&platform)->default_value("car"),
+       "car | handheld | legged: what carries the sensor (handheld: a person walking 0.8-1.6 m/s with stops and "
+       "look-around turns, sensor at 1.2-1.8 m; legged: a robot at 0.5-1.5 m/s, sensor at 0.5-0.7 m)")  //
+      ("rate", po::value(&opt.rate)->default_value(10.0),
+       "frames per second, (0, 100]; each frame is one 0.1 s sweep starting at k/rate (2 = every 5th sweep)")  //
       ("sensor", po::value(&opt.sensor), "hdl64 | os1-64 | vlp32 (default: hdl64, offroad os1-64)")    //
       ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                     //
       ("confusion", po::value(&confusion), "confusion-model config (default configs/sim/confusion_<ontology>.ini)")  //
@@ -85,6 +91,9 @@ int main(int argc, char** argv) {
     if (labels != "gt" && labels != "predicted")
       throw swicp::Error("--labels: must be 'gt' or 'predicted' (got '" + labels + "')");
     if (render_frame < 0) throw swicp::Error("--render-frame: must not be negative");
+    opt.platform = swicp::sim::parsePlatform(platform);
+    if (!(opt.rate > 0.0 && opt.rate <= 100.0))
+      throw swicp::Error("--rate: must be in (0, 100] Hz (got " + std::to_string(opt.rate) + ")");
     opt.frames = static_cast<std::size_t>(frames);
     opt.seed = seed;
     opt.predicted_labels = labels == "predicted";

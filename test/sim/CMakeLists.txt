@@ -1,4 +1,4 @@
-swicp_add_test(test_sim SOURCES test_scan.cpp test_sequence.cpp test_labels.cpp LIBS swicp::sim swicp::io)
+swicp_add_test(test_sim SOURCES test_scan.cpp test_sequence.cpp test_labels.cpp test_platforms.cpp LIBS swicp::sim swicp::io)
 
 # Bad command lines: non-zero exit and one clear line on stderr (checked by expect_failure.cmake).
 set(sim_app $<TARGET_FILE:swicp_simulate>)
@@ -17,3 +17,8 @@ swicp_sim_expect_failure(bad_labels "--labels: must be 'gt' or 'predicted'" --sc
 swicp_sim_expect_failure(missing_out "the option '--out' is required" --scenario urban --frames 1)
 swicp_sim_expect_failure(missing_trajectory "no_such_poses.txt" --scenario urban --frames 1 --sensor vlp32 --trajectory ${sim_tmp}/no_such_poses.txt --out ${sim_tmp}/f)
 swicp_sim_expect_failure(bad_render "unsupported picture format '.jpg'" --scenario urban --frames 1 --render ${sim_tmp}/x.jpg --out ${sim_tmp}/g)
+swicp_sim_expect_failure(unknown_platform "unknown platform 'drone'" --scenario urban --frames 1 --platform drone --out ${sim_tmp}/h)
+swicp_sim_expect_failure(zero_rate "--rate: must be in (0, 100]" --scenario urban --frames 1 --rate 0 --out ${sim_tmp}/i)
+swicp_sim_expect_failure(high_rate "--rate: must be in (0, 100]" --scenario urban --frames 1 --rate 250 --out ${sim_tmp}/j)
+swicp_sim_expect_failure(text_rate "--rate" --scenario urban --frames 1 --rate fast --out ${sim_tmp}/k)
+swicp_sim_expect_failure(walker_trajectory "only --platform car" --scenario urban --frames 1 --platform handheld --trajectory ${sim_tmp}/no_such_poses.txt --out ${sim_tmp}/l)

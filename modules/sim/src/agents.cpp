@@ -75,21 +75,29 @@ void placeParts(const std::vector<AgentPart>& parts, std::uint16_t label, std::u
   }
 }
 
+bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double ego_s, Eigen::Vector2d& xy,
+                    double& yaw) {
+  if (t < a.t_begin || t > a.t_end) return false;
+  const Road& road = roads.road(a.road);
+  const double breathe = a.wobble * std::sin(2.0 * std::numbers::pi * t / a.wobble_period + a.phase);
+  const double s = a.motion == AgentMotion::follow_ego ? ego_s + a.s0 + breathe
+                                                        : a.s0 + a.direction * a.speed * t + breathe;
+  if (s < 3.0 || s > road.path.length() - 3.0) return false;
+  const PathSample ps = road.path.at(s);
+  xy = road.path.offsetPoint(s, a.lateral);
+  yaw = ps.heading + (a.direction < 0 ? std::numbers::pi : 0.0);
+  return true;
+}
+
 std::vector<Primitive> agentPrimitives(const std::vector<Agent>& agents, const RoadNetwork& roads,
                                        const Terrain& terrain, double t, double ego_s,
                                        const Eigen::Vector3d& sensor, double reach) {
   std::vector<Primitive> out;
   for (const auto& a : agents) {
-    if (t < a.t_begin || t > a.t_end) continue;
-    const Road& road = roads.road(a.road);
-    const double breathe = a.wobble * std::sin(2.0 * std::numbers::pi * t / a.wobble_period + a.phase);
-    const double s = a.motion == AgentMotion::follow_ego ? ego_s + a.s0 + breathe
-                                                          : a.s0 + a.direction * a.speed * t + breathe;
-    if (s < 3.0 || s > road.path.length() - 3.0) continue;
-    const PathSample ps = road.path.at(s);
-    const Eigen::Vector2d xy = road.path.offsetPoint(s, a.lateral);
+    Eigen::Vector2d xy;
+    double yaw = 0.0;
+    if (!agentPlacement(a, roads, t, ego_s, xy, yaw)) continue;
     if ((xy - sensor.head<2>()).squaredNorm() > reach * reach) continue;
-    const double yaw = ps.heading + (a.direction < 0 ? std::numbers::pi : 0.0);
     float z = 0.0F;
     if (!terrain.heightAt(static_cast<float>(xy.x()), static_cast<float>(xy.y()), z)) continue;
     placeParts(a.parts, a.label, a.instance, xy.x(), xy.y(), z, yaw, out);

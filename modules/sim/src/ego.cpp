@@ -99,6 +99,17 @@ EgoMotion EgoMotion::recorded(const PoseList& poses, double period) {
   return ego;
 }
 
+EgoMotion EgoMotion::tabulated(const PoseList& poses, const std::vector<double>& road_arc, double dt) {
+  EgoMotion ego;
+  ego.dt_ = dt;
+  for (const auto& p : poses) {
+    ego.positions_.push_back(p.translation());
+    ego.rotations_.emplace_back(p.rotation());
+  }
+  ego.arc_ = road_arc;
+  return ego;
+}
+
 Eigen::Isometry3d EgoMotion::pose(double t) const {
   const double u = std::clamp(t / dt_, 0.0, static_cast<double>(positions_.size() - 1));
   const auto i = std::min(static_cast<std::size_t>(u), positions_.size() - 1);

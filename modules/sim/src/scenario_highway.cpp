@@ -116,7 +116,7 @@ void highwayObjects(Builder& b) {
 
 void highwayAgents(Builder& b) {
   Scene& sc = b.scene;
-  const double duration = static_cast<double>(sc.frames) * sc.sensor.period;
+  const double duration = sc.duration();
   const double len = sc.roads.road(0).path.length();
   auto make = [&](double u, double& speed) {
     Agent a;

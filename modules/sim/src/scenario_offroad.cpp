@@ -97,7 +97,7 @@ void offroadObjects(Builder& b) {
 
 void offroadAgents(Builder& b) {
   Scene& sc = b.scene;
-  const double duration = static_cast<double>(sc.frames) * sc.sensor.period;
+  const double duration = sc.duration();
   const double len = sc.roads.road(0).path.length();
   // People walking on and beside the trail; some walk ahead of the robot for a long time.
   for (double s = 15.0; s < std::min(len, sc.ego.arcLength(duration) + 60.0); s += b.rng.uniform(30.0, 80.0)) {

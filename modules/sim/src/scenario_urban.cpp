@@ -274,7 +274,7 @@ void urbanObjects(Builder& b) {
 
 void urbanAgents(Builder& b) {
   Scene& sc = b.scene;
-  const double duration = static_cast<double>(sc.frames) * sc.sensor.period;
+  const double duration = sc.duration();
   const double mult = b.dynamic_stress ? 4.0 : 1.0;
   const Road& main = sc.roads.road(0);
   const double lane = sc.roads.road(0).lanes_per_direction >= 2 ? 3.0 : 3.5;

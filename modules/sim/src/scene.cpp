@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
@@ -166,6 +167,12 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
                 (hint.empty() ? std::string(")") : "; did you mean '" + hint + "'?)"));
   }
   if (request.frames == 0) throw Error("--frames: must be at least 1");
+  if (!(request.rate > 0.0 && request.rate <= 100.0))
+    throw Error("--rate: must be in (0, 100] Hz (got " + std::to_string(request.rate) + ")");
+  if (request.recorded && request.platform != Platform::car)
+    throw Error("--platform: --trajectory replays a recorded drive; only --platform car can follow it");
+  if (request.recorded && request.rate != 10.0)
+    throw Error("--rate: --trajectory replays poses recorded at 10 Hz; use --rate 10");
   auto scene = std::make_unique<Scene>();
   Scene& sc = *scene;
   sc.scenario = request.scenario;
@@ -173,14 +180,17 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   sc.outlier_label = request.scenario == "offroad" ? 0 : 1;
   sc.seed = request.seed;
   sc.frames = request.frames;
+  sc.platform = request.platform;
+  sc.frame_period = 1.0 / request.rate;
   sc.sensor = request.sensor;
   sc.grass_mfp = request.scenario == "offroad" ? 0.3 : 0.12;
 
   detail::Builder b{sc, Rng(hashCombine(request.seed, 0xB0B)), {}, 1, 0.0, request.scenario == "urban-dynamic",
                     request.recorded.has_value(), {}};
-  const double duration = static_cast<double>(request.frames) * sc.sensor.period + 1.0;
+  const double duration = sc.duration() + 1.0;
   const SpeedPlan plan = speedPlan(request.scenario);
-  b.route_length = duration * plan.v_max + 250.0;
+  // Planned for the fastest the carrier goes, so the route never runs out (walkers: 1.6 m/s).
+  b.route_length = duration * (request.platform == Platform::car ? plan.v_max : 1.6) + 250.0;
   if (request.recorded) {
     if (request.recorded->size() < request.frames) throw Error("--trajectory: fewer poses than --frames");
     recordedRoad(*request.recorded, sc.sensor.mount_height, sc);
@@ -193,7 +203,9 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   if (request.recorded) {
     PoseList poses(request.recorded->begin(), request.recorded->begin() + static_cast<std::ptrdiff_t>(request.frames));
     poses.push_back(request.recorded->size() > request.frames ? (*request.recorded)[request.frames] : poses.back());
-    sc.ego = EgoMotion::recorded(poses, sc.sensor.period);
+    sc.ego = EgoMotion::recorded(poses, sc.frame_period);
+  } else if (request.platform != Platform::car) {
+    detail::carriedEgo(b, duration);
   } else {
     SpeedPlan p = plan;
     p.stops = b.stops;
@@ -206,6 +218,7 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
                                sc.sensor.mount_height);
   }
   addObjectsAndAgents(b);
+  if (request.platform != Platform::car) detail::clearWalkway(b);
   Terrain terrain;
   terrain.build(*sc.ground, visibleChunks(sc, std::min<double>(sc.sensor.max_range, 110.0) + 6.0));
   sc.world = World(std::move(terrain), std::move(b.statics), static_cast<float>(sc.grass_mfp));

@@ -78,6 +78,8 @@ Simulator::Simulator(const SimOptions& options) : options_(options) {
   request.scenario = options.scenario;
   request.frames = options.frames;
   request.seed = options.seed;
+  request.platform = options.platform;
+  request.rate = options.rate;
   // Validate the scenario before the sensor so the first error named is the scenario's.
   const auto names = scenarioNames();
   if (std::find(names.begin(), names.end(), options.scenario) == names.end()) {

@@ -46,6 +46,11 @@ std::vector<AgentPart> agentShape(AgentKind kind, Rng& rng);
 /// Half length of the shape (for spacing agents along a road).
 float agentHalfLength(const std::vector<AgentPart>& parts);
 
+/// Where agent `a` stands at time t (road position and heading); false when it is not active or off
+/// its road. `ego_s` is the ego's arc length on road 0.
+bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double ego_s, Eigen::Vector2d& xy,
+                    double& yaw);
+
 /// World-frame primitives of all active agents at time t. `ego_s` is the ego's arc length on road 0.
 /// Agents farther than `reach` from `sensor` (xy) are left out.
 std::vector<Primitive> agentPrimitives(const std::vector<Agent>& agents, const RoadNetwork& roads,

@@ -41,6 +41,8 @@ class EgoMotion {
                           const std::function<double(double, double)>& height, double mount_height);
   /// Replayed: sensor poses at t = k*period (world frame, z up); arc length from the poses.
   static EgoMotion recorded(const PoseList& poses, double period);
+  /// Already sampled motion (carried platforms): poses and ego-road arc lengths at t = k*dt.
+  static EgoMotion tabulated(const PoseList& poses, const std::vector<double>& road_arc, double dt);
 
   /// Sensor pose in the world at time t (seconds since frame 0), clamped to the table.
   [[nodiscard]] Eigen::Isometry3d pose(double t) const;

@@ -10,6 +10,7 @@
 #include "swicp/sim/agents.hpp"
 #include "swicp/sim/ego.hpp"
 #include "swicp/sim/ground.hpp"
+#include "swicp/sim/platform.hpp"
 #include "swicp/sim/roads.hpp"
 #include "swicp/sim/sensor.hpp"
 #include "swicp/sim/world.hpp"
@@ -23,6 +24,10 @@ struct SceneRequest {
   SensorModel sensor;
   /// Replay these sensor poses (world frame, z up, one per frame) instead of planning a drive.
   std::optional<PoseList> recorded;
+  Platform platform = Platform::car;
+  /// Frames per second. The sweep of each frame still lasts the sensor's rotation period: at 2 Hz the
+  /// frames are every fifth sweep of a 10 Hz sensor.
+  double rate = 10.0;
 };
 
 struct Scene {
@@ -30,6 +35,8 @@ struct Scene {
   std::string ontology;  // "semantickitti" or "rellis3d"
   std::uint64_t seed = 1;
   std::size_t frames = 0;
+  Platform platform = Platform::car;
+  double frame_period = 0.1;  // s between frames (1 / rate)
   SensorModel sensor;
   RoadNetwork roads;  // road 0 is the ego's
   double ego_lateral = 0.0;
@@ -40,7 +47,9 @@ struct Scene {
   std::uint16_t outlier_label = 1;  // spurious returns ("outlier" / RELLIS "void")
   double grass_mfp = 0.15;
 
-  [[nodiscard]] double frameTime(std::size_t frame) const { return static_cast<double>(frame) * sensor.period; }
+  [[nodiscard]] double frameTime(std::size_t frame) const { return static_cast<double>(frame) * frame_period; }
+  /// Time covered by the frames (the last sweep starts at frameTime(frames - 1) < duration()).
+  [[nodiscard]] double duration() const { return static_cast<double>(frames) * frame_period; }
 };
 
 std::vector<std::string> scenarioNames();
@@ -75,6 +84,11 @@ void offroadAgents(Builder& b);
 Path2D pathFromSegments(const std::vector<std::pair<double, double>>& segments, double ramp);
 /// Seconds of ego time at which the ego's arc length first reaches s (or the end).
 double timeAtArc(const EgoMotion& ego, double s);
+/// Carried platforms (platform_scene.cpp): the ego motion along the walk line beside road 0, the
+/// sensor's mount height and the blind box of the carrier's body.
+void carriedEgo(Builder& b, double duration);
+/// Removes static objects and moving agents that would touch the walker or robot at some instant.
+void clearWalkway(Builder& b);
 }  // namespace detail
 
 }  // namespace swicp::sim

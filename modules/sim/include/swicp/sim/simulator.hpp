@@ -4,7 +4,7 @@
 //   os1_cloud_node_kitti_bin/, os1_cloud_node_semantickitti_label_id/   (offroad: RELLIS-3D layout)
 //   probs/NNNNNN.bin (float32 per point), point_times/NNNNNN.bin (float32 s since sweep start; --skew),
 //   poses.txt (ground truth, camera frame: Tr · T_lidar · Tr⁻¹, first pose identity), calib.txt (Tr),
-//   times.txt (frame k at k · 0.1 s).
+//   times.txt (frame k at k / rate s).
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "swicp/sim/label_noise.hpp"
+#include "swicp/sim/platform.hpp"
 #include "swicp/sim/scanner.hpp"
 #include "swicp/sim/scene.hpp"
 
@@ -33,6 +34,10 @@ struct SimOptions {
   std::filesystem::path confusion;   // empty: configs/sim/confusion_<ontology>.ini
   std::filesystem::path render;      // picture of frame render_frame (.png or .svg)
   std::size_t render_frame = 0;
+  Platform platform = Platform::car;  // what carries the sensor (platform.hpp)
+  /// Frames per second, in (0, 100]. Each frame is one full sweep of the sensor (its rotation period,
+  /// 0.1 s for all models) starting at k / rate: at 2 Hz the frames are keyframes of a 10 Hz sensor.
+  double rate = 10.0;
 };
 
 /// KITTI 00's velodyne->camera Tr, used as the calibration of every simulated sequence.

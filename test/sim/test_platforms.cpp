@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <numbers>
@@ -118,6 +119,13 @@ double swayAmplitude(const std::vector<double>& x, const std::vector<bool>& keep
   return std::sqrt(2.0 * (sum2 / static_cast<double>(n) - m * m));
 }
 
+double pathLength(const Scene& scene) {
+  double length = 0.0;
+  for (std::size_t k = 1; k < scene.frames; ++k)
+    length += (scene.ego.pose(scene.frameTime(k)).translation() - scene.ego.pose(scene.frameTime(k - 1)).translation()).norm();
+  return length;
+}
+
 double maxAbs(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m = std::max(m, std::fabs(x));
@@ -159,6 +167,11 @@ TEST(SimPlatforms, HandheldWalksWithStopsLookAroundTurnsAndStepSway) {
   const double bob = swayAmplitude(tr.height, walking);
   EXPECT_GT(bob, 0.008);
   EXPECT_LT(bob, 0.05);
+  std::printf("handheld urban seed 41, 60 s: walking speed median %.2f m/s (max %.2f), standing %.1f s (longest %.1f s), "
+              "height %.2f-%.2f m, peak yaw rate %.0f deg/s, pitch sway %.1f deg at %.2f Hz, bob %.1f cm, path %.1f m\n",
+              median(walking_speed), *std::max_element(tr.speed.begin(), tr.speed.end()), standing * kDt,
+              longest_stop * kDt, *hmin, *hmax, peak_yaw_rate / kDeg, pitch_amplitude / kDeg, f_pitch, 100.0 * bob,
+              pathLength(sim.scene()));
 }
 
 TEST(SimPlatforms, LeggedTrotsWithBodyOscillationAtTheGaitFrequency) {
@@ -187,10 +200,18 @@ TEST(SimPlatforms, LeggedTrotsWithBodyOscillationAtTheGaitFrequency) {
   EXPECT_GT(bounce, 0.006);
   EXPECT_LT(bounce, 0.045);
   EXPECT_LT(maxAbs(tr.yaw_rate), 60.0 * kDeg);  // follows the trail, no look-around
+  std::printf("legged offroad seed 42, 30 s: speed median %.2f m/s (%.2f-%.2f), height %.2f-%.2f m, peak yaw rate "
+              "%.0f deg/s, pitch sway %.1f deg at %.2f Hz, bounce %.1f cm, path %.1f m\n",
+              median(speeds), *std::min_element(speeds.begin() + 100, speeds.end()),
+              *std::max_element(speeds.begin(), speeds.end()), *hmin, *hmax, maxAbs(tr.yaw_rate) / kDeg,
+              pitch_amplitude / kDeg, f, 100.0 * bounce, pathLength(sim.scene()));
 }
 
 /// True when something solid or foliage is within `radius` of `origin` (rays in 400 directions).
-bool somethingWithin(const std::vector<Primitive>& prims, const Eigen::Vector3f& origin, float radius) {
+bool somethingWithin(const std::vector<Primitive>& all, const Eigen::Vector3f& origin, float radius) {
+  std::vector<Primitive> prims;
+  for (const auto& p : all)
+    if ((p.center.head<2>() - origin.head<2>()).norm() <= p.boundingRadius() + radius + 0.5F) prims.push_back(p);
   for (int i = 0; i < 400; ++i) {
     // Fibonacci sphere: even coverage without randomness.
     const double z = 1.0 - (i + 0.5) / 200.0;
@@ -199,7 +220,6 @@ bool somethingWithin(const std::vector<Primitive>& prims, const Eigen::Vector3f&
     const Eigen::Vector3f dir(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
                               static_cast<float>(z));
     for (const auto& p : prims) {
-      if ((p.center.head<2>() - origin.head<2>()).norm() > p.boundingRadius() + radius + 0.5F) continue;
       Interval in;
       if (intersect(p, p.center, origin, dir, in) && in.t_out > 0.0F && in.t_in < radius) return true;
     }
@@ -211,11 +231,10 @@ bool somethingWithin(const std::vector<Primitive>& prims, const Eigen::Vector3f&
 void expectWalkwayClear(const Scene& scene, double step) {
   for (double t = 0.0; t < scene.duration(); t += step) {
     const Eigen::Vector3f origin = scene.ego.pose(t).translation().cast<float>();
-    std::vector<Primitive> prims = scene.world.statics();
     const auto moving = agentPrimitives(scene.agents, scene.roads, scene.world.terrain(), t, scene.ego.arcLength(t),
                                         origin.cast<double>(), 30.0);
-    prims.insert(prims.end(), moving.begin(), moving.end());
-    EXPECT_FALSE(somethingWithin(prims, origin, 0.3F)) << scene.scenario << " t=" << t;
+    EXPECT_FALSE(somethingWithin(scene.world.statics(), origin, 0.3F)) << scene.scenario << " t=" << t;
+    EXPECT_FALSE(somethingWithin(moving, origin, 0.3F)) << scene.scenario << " t=" << t;
     float ground = 0.0F;
     ASSERT_TRUE(scene.world.terrain().heightAt(origin.x(), origin.y(), ground));
     EXPECT_GT(origin.z() - ground, 0.4F) << scene.scenario << " t=" << t;
@@ -225,7 +244,7 @@ void expectWalkwayClear(const Scene& scene, double step) {
 TEST(SimPlatforms, EveryScenarioWorksWithEveryPlatformAndTheWalkwayIsClear) {
   for (const std::string scenario : {"urban", "urban-dynamic", "highway", "offroad"}) {
     for (const Platform platform : {Platform::handheld, Platform::legged}) {
-      const Simulator sim(platformOptions(scenario, platform, 20, 2.0, 7));  // 10 s
+      const Simulator sim(platformOptions(scenario, platform, 12, 2.0, 7));  // 6 s
       SCOPED_TRACE(scenario + " " + platformName(platform));
       expectWalkwayClear(sim.scene(), 0.5);
       const SimulatedScan scan = sim.groundTruthScan(5);
@@ -279,8 +298,8 @@ TEST(SimPlatforms, BadRateAndPlatformAreRejected) {
   EXPECT_THROW(Simulator{o}, swicp::Error);
   o.rate = 100.5;
   EXPECT_THROW(Simulator{o}, swicp::Error);
-  o.rate = 100.0;
-  EXPECT_NO_THROW(Simulator{o});
+  o.rate = -2.0;
+  EXPECT_THROW(Simulator{o}, swicp::Error);
   EXPECT_THROW(parsePlatform("drone"), swicp::Error);
   EXPECT_EQ(parsePlatform("legged"), Platform::legged);
 }

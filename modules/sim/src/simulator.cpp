@@ -88,7 +88,12 @@ Simulator::Simulator(const SimOptions& options) : options_(options) {
   }
   request.sensor = sensorModel(options.sensor.empty() ? defaultSensor(options.scenario) : options.sensor);
   if (options.ideal_sensor) makeIdeal(request.sensor);
-  if (!options.trajectory.empty()) request.recorded = recordedLidarPoses(options.trajectory);
+  if (!options.trajectory.empty()) {
+    // Checked before the file is read, so the message names the real conflict.
+    if (options.platform != Platform::car)
+      throw Error("--platform: --trajectory replays a recorded drive; only --platform car can follow it");
+    request.recorded = recordedLidarPoses(options.trajectory);
+  }
   scene_ = buildScene(request);
   if (options.predicted_labels) {
     const LabelMap labels = LabelMap::builtin(scene_->ontology);

@@ -43,6 +43,7 @@ Angles anglesOf(const Eigen::Isometry3d& pose) {
 struct Trace {
   std::vector<double> speed;   // horizontal, m/s over +-0.25 s
   std::vector<double> height;  // sensor above the ground surface
+  std::vector<double> z;       // sensor height in the world
   std::vector<double> yaw_rate;
   std::vector<double> pitch;
   std::vector<double> roll;
@@ -62,6 +63,7 @@ Trace traceOf(const Scene& scene) {
     const double t1 = t0 + 2 * half * kDt;
     tr.speed.push_back((scene.ego.pose(t1).translation() - scene.ego.pose(t0).translation()).head<2>().norm() / (t1 - t0));
     tr.height.push_back(p.z() - scene.ground->surfaceHeight(p.x(), p.y()));
+    tr.z.push_back(p.z());
     double d = a.yaw - previous_yaw;
     d = std::remainder(d, 2.0 * std::numbers::pi);
     tr.yaw_rate.push_back(k == 0 ? 0.0 : d / kDt);
@@ -132,9 +134,26 @@ double maxAbs(const std::vector<double>& v) {
   return m;
 }
 
+/// Largest |x[k] - x[k-1]| / dt: a jump in the motion shows up as a huge rate.
+double maxRate(const std::vector<double>& x) {
+  double m = 0.0;
+  for (std::size_t k = 1; k < x.size(); ++k) m = std::max(m, std::fabs(x[k] - x[k - 1]) / kDt);
+  return m;
+}
+
+/// The motion is smooth where a skewed sweep interpolates it: no jumps in attitude or height, also
+/// when stopping and starting.
+void expectSmooth(const Trace& tr) {
+  EXPECT_LT(maxRate(tr.pitch), 60.0 * kDeg);
+  EXPECT_LT(maxRate(tr.roll), 60.0 * kDeg);
+  EXPECT_LT(maxRate(tr.z), 0.5);
+  EXPECT_LT(maxRate(tr.speed), 3.0);  // m/s^2
+}
+
 TEST(SimPlatforms, HandheldWalksWithStopsLookAroundTurnsAndStepSway) {
   const Simulator sim(platformOptions("urban", Platform::handheld, 600, 10.0, 41));  // 60 s
   const Trace tr = traceOf(sim.scene());
+  expectSmooth(tr);
   std::vector<bool> walking(tr.speed.size());
   std::size_t standing = 0, longest_stop = 0, run = 0;
   for (std::size_t k = 0; k < tr.speed.size(); ++k) {
@@ -174,9 +193,19 @@ TEST(SimPlatforms, HandheldWalksWithStopsLookAroundTurnsAndStepSway) {
               pathLength(sim.scene()));
 }
 
+TEST(SimPlatforms, HandheldStopsAndTurnsStaySmoothAndUnder120DegreesPerSecond) {
+  // Off-road seed 41 stops at 15.8 s: the gait sway once ended there in one table step (134 deg/s).
+  const Simulator sim(platformOptions("offroad", Platform::handheld, 300, 10.0, 41));
+  const Trace tr = traceOf(sim.scene());
+  expectSmooth(tr);
+  EXPECT_LT(maxAbs(tr.yaw_rate), 122.0 * kDeg);
+  EXPECT_GT(maxAbs(tr.yaw_rate), 30.0 * kDeg);
+}
+
 TEST(SimPlatforms, LeggedTrotsWithBodyOscillationAtTheGaitFrequency) {
   const Simulator sim(platformOptions("offroad", Platform::legged, 300, 10.0, 42));  // 30 s
   const Trace tr = traceOf(sim.scene());
+  expectSmooth(tr);
   std::vector<bool> moving(tr.speed.size());
   std::vector<double> speeds;
   for (std::size_t k = 0; k < tr.speed.size(); ++k) {

@@ -50,6 +50,19 @@ SpeedPlan walkingSpeedPlan(Platform platform, double s_start, double length, Rng
   return p;
 }
 
+/// Centred moving average over 2 * half + 1 samples (shrinking at the ends, so the ends are kept).
+std::vector<double> boxFilter(const std::vector<double>& x, int half) {
+  std::vector<double> out(x.size());
+  const auto n = static_cast<std::ptrdiff_t>(x.size());
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::ptrdiff_t w = std::min<std::ptrdiff_t>({half, k, n - 1 - k});
+    double sum = 0.0;
+    for (std::ptrdiff_t j = k - w; j <= k + w; ++j) sum += x[static_cast<std::size_t>(j)];
+    out[static_cast<std::size_t>(k)] = sum / static_cast<double>(2 * w + 1);
+  }
+  return out;
+}
+
 /// Ground height along the line, averaged over about a stride (+-0.5 m): feet and legs smooth out a
 /// curb or a rut, so the body descends a 13 cm curb over a step instead of in one table sample.
 class GroundProfile {
@@ -256,7 +269,9 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
   const double dt = EgoMotion::kTableDt;
   const auto count = static_cast<std::size_t>(duration / dt) + 2;
   const SpeedPlan plan = walkingSpeedPlan(platform, s_start, line.path.length(), rng);
-  const std::vector<double> arc = planArcLength(line.path, plan, s_start, dt, count, rng);
+  // The speed plan snaps to standstill below 0.4 m/s; a quarter-second average makes the walker's
+  // speed continuous (feet do not stop in one table step).
+  const std::vector<double> arc = boxFilter(planArcLength(line.path, plan, s_start, dt, count, rng), 12);
   const GroundProfile profile(line.path, arc.front(), arc.back(), ground);
   // Walk heading, unwrapped so that its differences are yaw rates.
   std::vector<double> heading(count);
@@ -270,6 +285,9 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
   for (std::size_t k = 0; k < count; ++k) {
     const double v = k + 1 < count ? (arc[k + 1] - arc[k]) / dt : (arc[k] - arc[k - 1]) / dt;
     gait[k] = smoothstep(0.05, 0.5, v);
+  }
+  gait = boxFilter(gait, 25);  // the gait fades over half a second when stopping or starting
+  for (std::size_t k = 0; k < count; ++k) {
     const double phase = 2.0 * kPi * g.step_frequency * dt * static_cast<double>(k) + phase0;
     wobble[k] = g.yaw_wobble * gait[k] * std::sin(0.5 * phase);
   }
@@ -277,6 +295,20 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
   for (std::size_t k = 0; k < count; ++k) base_yaw[k] = heading[k] + wobble[k];
   const std::vector<double> look = platform == Platform::handheld ? lookAroundYaw(base_yaw, dt, rng)
                                                                   : std::vector<double>(count, 0.0);
+  // Legged: the body attitude from the feet, averaged over half a second as the legs step over a
+  // puddle's edge or a rut one foot at a time.
+  std::vector<double> slope_pitch(count, 0.0);
+  std::vector<double> slope_roll(count, 0.0);
+  if (platform == Platform::legged) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const PathSample ps = line.path.at(arc[k]);
+      const BodyAttitude slope = terrainAttitude(ps.position, ps.heading, ground);
+      slope_pitch[k] = slope.pitch;
+      slope_roll[k] = slope.roll;
+    }
+    slope_pitch = boxFilter(slope_pitch, 25);
+    slope_roll = boxFilter(slope_roll, 25);
+  }
   std::vector<double> road_arc(count);
   PoseList poses;
   for (std::size_t k = 0; k < count; ++k) {
@@ -294,11 +326,8 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
     pitch += drift * slowDrift(t, 3.0, drift_seed);
     roll += drift * slowDrift(t, 4.0, drift_seed ^ 0x5);
     double z = profile.at(arc[k]);
-    if (platform == Platform::legged) {
-      const BodyAttitude slope = terrainAttitude(ps.position, ps.heading, ground);
-      pitch += slope.pitch;
-      roll += slope.roll;
-    }
+    pitch += slope_pitch[k];
+    roll += slope_roll[k];
     const double yaw = base_yaw[k] + look[k];
     const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *

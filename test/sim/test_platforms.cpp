@@ -322,6 +322,26 @@ TEST(SimPlatforms, FramesAreOneOverTheRateApartAndSweepsKeepTheRotationPeriod) {
   EXPECT_LT(latest, 0.1F);
 }
 
+TEST(SimPlatforms, MountHeightAndGaitAreDrawnPerSeedWithinTheBands) {
+  double low = 10.0, high = 0.0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const GaitParameters hand = gaitParameters(Platform::handheld, seed);
+    const GaitParameters legs = gaitParameters(Platform::legged, seed);
+    EXPECT_GE(hand.mount_height, 1.2);
+    EXPECT_LE(hand.mount_height, 1.8);
+    EXPECT_GE(hand.step_frequency, 1.8);
+    EXPECT_LE(hand.step_frequency, 2.0);
+    EXPECT_GE(legs.mount_height, 0.5);
+    EXPECT_LE(legs.mount_height, 0.7);
+    EXPECT_GE(legs.step_frequency, 2.0);
+    EXPECT_LE(legs.step_frequency, 3.0);
+    EXPECT_LE(legs.bob, 0.03);
+    low = std::min(low, hand.mount_height);
+    high = std::max(high, hand.mount_height);
+  }
+  EXPECT_GT(high - low, 0.4);  // seeds really differ
+}
+
 TEST(SimPlatforms, BadRateAndPlatformAreRejected) {
   SimOptions o = platformOptions("urban", Platform::handheld, 2, 0.0, 5);
   EXPECT_THROW(Simulator{o}, swicp::Error);

@@ -135,6 +135,8 @@ def test_verdicts_follow_the_interval():
     assert stats.compare(worse, baseline)["verdict"] == "worse"
     assert stats.compare(mixed, baseline)["verdict"] == "no significant difference"
     assert stats.compare({1: 0.9}, {1: 1.0})["verdict"] == "too few seeds"
+    four = stats.compare({s: 0.9 + 0.01 * s for s in range(4)}, {s: 1.0 for s in range(4)})
+    assert four["verdict"] == "too few seeds (< 5)" and four["ci"][1] < 0  # the numbers, but no claim
     result = stats.compare(better, baseline)
     assert result["mean"] == pytest.approx(stats.mean([better[s] - 1.0 for s in range(10)]))
     assert result["p_value"] == pytest.approx(scipy.stats.wilcoxon([better[s] - 1.0 for s in range(10)],

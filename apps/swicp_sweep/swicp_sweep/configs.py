@@ -23,7 +23,7 @@ def parse_config(text):
 def config_dirs(bin_dir, extra_dir=None):
     """Where NAME configs are looked up, in this order (as swicp_odometry's own search)."""
     dirs = []
-    for candidate in (extra_dir, os.environ.get("SWICP_CONFIG_DIR"), os.environ.get("SWICP_SWEEP_SOURCE_CONFIG_DIR"),
+    for candidate in (extra_dir, os.environ.get("SWICP_CONFIG_DIR"), os.environ.get("SWICP_SWEEP_DEFAULT_CONFIG_DIR"),
                       os.path.join(bin_dir, "..", "share", "swicp", "configs")):
         if candidate and os.path.isdir(candidate):
             dirs.append(os.path.abspath(candidate))

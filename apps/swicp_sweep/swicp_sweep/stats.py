@@ -9,6 +9,9 @@ import math
 import random
 
 EXACT_MAX_PAIRS = 50
+# Below this many pairs a percentile bootstrap has too few distinct resamples to mean anything
+# (two seeds give three possible means), so no verdict is given, only the numbers.
+MIN_PAIRS_FOR_VERDICT = 5
 BOOTSTRAP_SEED = 20261215  # fixed, so that a report is the same every time it is made
 
 
@@ -104,6 +107,9 @@ def compare(candidate, baseline):
                 "p_value": None, "verdict": "too few seeds"}
     low, high = bootstrap_mean_ci(differences)
     test = signed_rank_test(differences)
-    verdict = "improves" if high < 0 else "worse" if low > 0 else "no significant difference"
+    if len(differences) < MIN_PAIRS_FOR_VERDICT:
+        verdict = f"too few seeds (< {MIN_PAIRS_FOR_VERDICT})"
+    else:
+        verdict = "improves" if high < 0 else "worse" if low > 0 else "no significant difference"
     return {"n": len(differences), "mean": mean(differences), "ci": (low, high), "p_value": test["p_value"],
             "test": test["method"], "verdict": verdict}

@@ -35,6 +35,15 @@ if(SWICP_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
+# Python bindings (python/, docs/python.md). Not under the sanitizers: an ASan-instrumented extension
+# cannot be loaded into the uninstrumented interpreter.
+option(SWICP_BUILD_PYTHON "Build the swicp Python package (pybind11)" ON)
+if(SWICP_BUILD_PYTHON AND SWICP_SANITIZE)
+  message(STATUS "swicp Python bindings skipped: SWICP_SANITIZE=ON (an ASan extension cannot load into python3)")
+elseif(SWICP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(SWICP_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

@@ -4,7 +4,8 @@
 #  1. the out-of-tree planarity plugin loads by config and its weights reach the pipeline: with
 #     floor = 1 (the plugin returns exactly 1) the per-category weight mass in frames.csv equals the
 #     run without the stage; with floor = 0.05 it is strictly lower;
-#  2. examples/pcl_registration recovers a known offset between two PCD files.
+#  2. examples/pcl_registration recovers a known offset between two PCD files;
+#  3. the installed Python package (when built) imports from the prefix and runs the pipeline.
 # Usage: scripts/test_install.sh BUILD_DIR
 set -euo pipefail
 BUILD="$(cd "$1" && pwd)"
@@ -76,4 +77,20 @@ cat "${WORK}/reg.txt"
 awk '/^transform:/ { row = 0; next } row < 3 && NF == 4 { t[row++] = $4 }
      END { ok = (t[0] - 0.30)^2 < 1e-6 && (t[1] - 0.20)^2 < 1e-6 && t[2]^2 < 1e-6; exit !ok }' "${WORK}/reg.txt" ||
   { echo "FAIL: register_pcd did not recover the offset"; exit 1; }
+# --- 3. the Python package, imported from the prefix (when the build has it) -------------------------
+python_dir="$(sed -n 's/^SWICP_PYTHON_INSTALL_DIR:STRING=//p' "${BUILD}/CMakeCache.txt")"
+python_exe="$(sed -n 's/^Python_EXECUTABLE:FILEPATH=//p' "${BUILD}/CMakeCache.txt")"
+if [ -n "${python_dir}" ] && [ -d "${BUILD}/python/swicp" ]; then
+  (cd "${WORK}" && PYTHONPATH="${PREFIX}/${python_dir}" SWICP_CONFIG_DIR="${PREFIX}/share/swicp/configs" \
+    "${python_exe}" -c '
+import sys, swicp
+assert swicp.__file__.startswith(sys.argv[1]), swicp.__file__
+ds = swicp.datasets.open(sys.argv[2])
+odo = swicp.Odometry("configs/semantickitti/default.ini")
+for f in (ds[0], ds[1]):
+    odo.register_frame(f.points, f.labels, f.probs)
+assert odo.config_file.startswith(sys.argv[1]), odo.config_file
+print("python: installed swicp registered", len(odo), "frames with", odo.config_file)
+' "${PREFIX}" "${WORK}/seq") || { echo "FAIL: the installed Python package does not work"; exit 1; }
+fi
 echo "install_and_examples: OK"

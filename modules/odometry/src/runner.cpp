@@ -32,17 +32,6 @@ struct Writers {
   }
 };
 
-/// The sequence's ground-truth frame: camera when calib.txt has Tr, else the LiDAR frame itself.
-struct FrameConvention {
-  std::optional<Eigen::Isometry3d> tr;
-  [[nodiscard]] Eigen::Isometry3d toGt(const Eigen::Isometry3d& lidar) const {
-    return tr ? Eigen::Isometry3d(*tr * lidar * tr->inverse()) : lidar;
-  }
-  [[nodiscard]] Eigen::Isometry3d toLidar(const Eigen::Isometry3d& gt) const {
-    return tr ? Eigen::Isometry3d(tr->inverse() * gt * *tr) : gt;
-  }
-};
-
 IniDocument loadConfig(const RunOptions& options, const io::Sequence& sequence, std::filesystem::path& used) {
   used = options.config ? *options.config : defaultConfigFor(sequence.ontology());
   std::error_code ec;

@@ -38,6 +38,18 @@ struct RunSummary {
   std::optional<eval::EvaluationReport> metrics;  // when the sequence has ground truth
 };
 
+/// The sequence's ground-truth frame: camera when calib.txt has Tr, else the LiDAR frame itself. Public
+/// so that other drivers of OdometryPipeline (the Python bindings) convert exactly as the runner does.
+struct FrameConvention {
+  std::optional<Eigen::Isometry3d> tr;
+  [[nodiscard]] Eigen::Isometry3d toGt(const Eigen::Isometry3d& lidar) const {
+    return tr ? Eigen::Isometry3d(*tr * lidar * tr->inverse()) : lidar;
+  }
+  [[nodiscard]] Eigen::Isometry3d toLidar(const Eigen::Isometry3d& gt) const {
+    return tr ? Eigen::Isometry3d(tr->inverse() * gt * *tr) : gt;
+  }
+};
+
 /// The config file the runner uses for a sequence when --config is omitted.
 std::filesystem::path defaultConfigFor(const std::string& ontology);
 

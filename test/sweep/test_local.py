@@ -1,8 +1,11 @@
 """The local backend end to end on tiny simulated sequences: outputs, resume, and a failing job."""
 import json
 import os
+import pathlib
 
 from conftest import read_jobs
+
+CONFIGS = pathlib.Path(__file__).resolve().parents[2] / "configs"
 
 TINY = "sim:urban:frames=15:sensor=vlp32"
 
@@ -78,3 +81,14 @@ def test_report_reads_real_outputs_of_short_runs(sweep_tool, tmp_path, shared_ca
     assert "structure" in weight_plot and "road" in weight_plot
     csv_rows = (sweep / "report" / "runs.csv").read_text().splitlines()
     assert len(csv_rows) == 3 and csv_rows[1].split(",")[:3] == ["urban", "1", "uniform"]
+
+
+def test_editing_a_config_reruns_its_jobs_only(sweep_tool, tmp_path, shared_cache):
+    mine = tmp_path / "mine.ini"
+    mine.write_text((CONFIGS / "semantickitti" / "uniform.ini").read_text())
+    sweep = tmp_path / "sweep"
+    _plan(sweep_tool, sweep, shared_cache, "uniform", str(mine), seeds="1")
+    sweep_tool("run", sweep, "-j", "2")
+    mine.write_text(mine.read_text() + "\n# edited: the job must run again\n")
+    _plan(sweep_tool, sweep, shared_cache, "uniform", str(mine), seeds="1")
+    assert "1 done already, 1 to run" in sweep_tool("run", sweep, "-j", "2").stdout

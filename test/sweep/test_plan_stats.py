@@ -141,3 +141,18 @@ def test_verdicts_follow_the_interval():
     assert result["mean"] == pytest.approx(stats.mean([better[s] - 1.0 for s in range(10)]))
     assert result["p_value"] == pytest.approx(scipy.stats.wilcoxon([better[s] - 1.0 for s in range(10)],
                                                                    method="approx").pvalue)
+
+
+def test_real_folders_run_once_with_their_datasets_config(sweep_tool, tmp_path):
+    kitti = tmp_path / "semantickitti" / "sequences" / "05"
+    (kitti / "velodyne").mkdir(parents=True)
+    rellis = tmp_path / "data" / "00003"
+    (rellis / "os1_cloud_node_kitti_bin").mkdir(parents=True)
+    sweep = tmp_path / "sweep"
+    sweep_tool("plan", sweep, "--sequences", kitti, rellis, "sim:urban:frames=5", "--configs", "preset_a",
+               "--seeds", "4,5")
+    jobs = {j["id"]: j for j in read_jobs(sweep)}
+    assert sorted(jobs) == ["00003_preset_a", "05_preset_a", "urban_s4_preset_a", "urban_s5_preset_a"]
+    assert jobs["05_preset_a"]["seed"] is None and jobs["05_preset_a"]["sequence"]["path"] == str(kitti)
+    assert jobs["05_preset_a"]["config_file"].endswith(os.path.join("semantickitti", "preset_a.ini"))
+    assert jobs["00003_preset_a"]["config_file"].endswith(os.path.join("rellis3d", "preset_a.ini"))

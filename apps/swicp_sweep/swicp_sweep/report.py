@@ -100,12 +100,9 @@ def _markdown(sweep, runs, configs, scenarios, choices, missing, args, out, note
     else:
         parts.append(f"\n{len(runs)} runs: every number of every run is in runs.csv.\n")
     if choices:
-        parts.append("\n## Chosen on the training seeds (lowest mean t_err), reported above on held-out seeds\n")
+        parts.append("\n## Chosen on the training seeds (lowest mean t_err over them)\n")
         parts.append(tables.selection_table(choices))
-    comparisons = [(s, c, stats.compare(tables.per_seed_errors(runs, s, c), tables.per_seed_errors(runs, s, args.baseline)))
-                   for s in scenarios for c in configs if c != args.baseline
-                   and tables.per_seed_errors(runs, s, args.baseline) and
-                   any(r["job"]["seed"] is not None for r in runs if r["job"]["scenario"] == s)]
+    comparisons = _comparisons(runs, seeded, configs, args.baseline)
     if comparisons:
         parts.append(f"\n## Against {args.baseline}: paired relative difference of t_err per seed\n")
         parts.append("An improvement is claimed only when the 95 % bootstrap interval lies below zero.\n\n")
@@ -113,6 +110,20 @@ def _markdown(sweep, runs, configs, scenarios, choices, missing, args, out, note
     if not args.no_plots:
         parts.append(_plots_section(runs, configs, scenarios, choices, args.baseline, out))
     return "\n".join(parts)
+
+
+def _comparisons(runs, seeded_scenarios, configs, baseline):
+    """[(scenario, config, stats.compare result)] for every config against the baseline, paired by seed."""
+    found = []
+    for scenario in seeded_scenarios:
+        reference = tables.per_seed_errors(runs, scenario, baseline)
+        if not reference:
+            continue
+        for config in configs:
+            if config != baseline:
+                found.append((scenario, config, stats.compare(tables.per_seed_errors(runs, scenario, config),
+                                                              reference)))
+    return found
 
 
 def _plots_section(runs, configs, scenarios, choices, baseline, out):

@@ -19,7 +19,7 @@ foreach(_suite IN LISTS _sweep_suites)
     add_test(NAME test_sweep_${_suite}
              COMMAND "${_sweep_python}" -m pytest -q -rs -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_${_suite}.py")
     set_tests_properties(test_sweep_${_suite} PROPERTIES
-      ENVIRONMENT "SWICP_SWEEP_BIN_DIR=${CMAKE_BINARY_DIR}/apps;SWICP_SWEEP_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SWICP_SWEEP_BIN_DIR=${CMAKE_BINARY_DIR}/apps;SWICP_SWEEP_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
       TIMEOUT 300)
   else()
     add_test(NAME test_sweep_${_suite}

@@ -1,5 +1,6 @@
 """The Slurm backend against a real one-node Slurm that this test starts on localhost."""
 import os
+import shutil
 import tempfile
 
 import pytest
@@ -27,6 +28,7 @@ def slurm():
     finally:
         os.environ.pop("SLURM_CONF", None)
         cluster.stop()
+        shutil.rmtree(cluster.folder, ignore_errors=True)
 
 
 def test_slurm_array_runs_every_job_and_collects(slurm, sweep_tool, tmp_path, shared_cache):

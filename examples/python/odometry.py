@@ -1,6 +1,6 @@
 """Simulate a short drive, run swicp odometry on it frame by frame and print the KITTI metric.
 
-    PYTHONPATH=build/release/python /usr/bin/python3 examples/python/odometry.py --frames 200
+    PYTHONPATH=build/release/python /usr/bin/python3 examples/python/odometry.py --scenario highway --frames 60
 """
 import argparse
 import tempfile

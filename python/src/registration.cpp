@@ -2,7 +2,6 @@
 // config's WeightPipeline, or a Python callable as the weight function.
 #include <memory>
 #include <optional>
-#include <variant>
 
 #include <pybind11/stl.h>
 

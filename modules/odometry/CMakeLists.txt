@@ -6,7 +6,7 @@ set(SWICP_ODOMETRY_FULL OFF)
 if(TARGET swicp::io AND TARGET swicp::eval AND TARGET swicp::registration
    AND TARGET swicp::weighting)
   set(SWICP_ODOMETRY_FULL ON)
-  list(APPEND _odometry_sources src/pipeline.cpp src/startup_search.cpp src/runner.cpp src/map_export.cpp)
+  list(APPEND _odometry_sources src/pipeline.cpp src/recovery_search.cpp src/scan_scale.cpp src/runner.cpp src/map_export.cpp)
   list(APPEND _odometry_libs swicp::io swicp::eval swicp::registration swicp::weighting)
 endif()
 set_property(GLOBAL PROPERTY SWICP_ODOMETRY_FULL ${SWICP_ODOMETRY_FULL})

@@ -38,8 +38,11 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   ASSERT_EQ(lines.size(), 2U);
   const auto header = swicp::splitList(lines[0]);
   const auto row = swicp::splitList(lines[1]);
-  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 9U);
-  EXPECT_EQ(header.back(), "cpu_ms");  // last, so readers by column position keep working
+  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 11U);
+  // New columns go after cpu_ms, so readers by column position keep working.
+  EXPECT_EQ(header[5 + swicp::kCategoryCount + 8], "cpu_ms");
+  EXPECT_EQ(header[header.size() - 2], "recovered");
+  EXPECT_EQ(header.back(), "hypothesis");
   EXPECT_EQ(header[5], "weight_structure");
   EXPECT_EQ(header[5 + swicp::kCategoryCount - 1], "weight_void");
   ASSERT_EQ(row.size(), header.size());
@@ -47,7 +50,9 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   EXPECT_EQ(row[5], "12.5");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 1], "1");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 2], "degenerate");
-  EXPECT_EQ(row.back(), "4.250");
+  EXPECT_EQ(row[5 + swicp::kCategoryCount + 8], "4.250");
+  EXPECT_EQ(row[row.size() - 2], "0");
+  EXPECT_EQ(row.back(), "prediction");
   std::filesystem::remove(file);
 }
 

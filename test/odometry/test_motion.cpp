@@ -18,9 +18,27 @@ Eigen::Isometry3d pose(double x, double yaw) {
 
 TEST(ConstantVelocity, RepeatsTheLastMotion) {
   ConstantVelocityModel model;
-  EXPECT_TRUE(model.predictedMotion().isApprox(Eigen::Isometry3d::Identity()));
-  model.update(pose(1.0, 0.1), pose(1.0, 0.1) * pose(0.8, 0.02));
-  EXPECT_TRUE(model.predictedMotion().isApprox(pose(0.8, 0.02), 1e-12));
+  EXPECT_TRUE(model.predictedMotion(0.1).isApprox(Eigen::Isometry3d::Identity()));
+  model.update(pose(1.0, 0.1), pose(1.0, 0.1) * pose(0.8, 0.02), 0.1);
+  EXPECT_TRUE(model.predictedMotion(0.1).isApprox(pose(0.8, 0.02), 1e-12));
+  // An unknown interval means "one observed interval".
+  EXPECT_TRUE(model.predictedMotion(0.0).isApprox(pose(0.8, 0.02), 1e-12));
+}
+
+// Keyframes and dropped frames: the motion is per second, not per frame.
+TEST(ConstantVelocity, RescalesToTheNextIntervalAndBoundsTheExtrapolation) {
+  ConstantVelocityModel model;
+  model.update(Eigen::Isometry3d::Identity(), pose(1.0, 0.0) * Eigen::Isometry3d(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())), 0.5);
+  const Eigen::Isometry3d twice = model.predictedMotion(1.0);
+  EXPECT_NEAR(twice.translation().x(), 2.0, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(twice.rotation()).angle(), 0.2, 1e-12);
+  const Eigen::Isometry3d half = model.predictedMotion(0.25);
+  EXPECT_NEAR(half.translation().x(), 0.5, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(half.rotation()).angle(), 0.05, 1e-12);
+  // A 20 s gap after 0.5 s frames: 40 intervals ahead; absurd frame times are bounded.
+  EXPECT_NEAR(model.predictedMotion(20.0).translation().x(), 40.0, 1e-9);
+  const Eigen::Isometry3d absurd = model.predictedMotion(1e6);
+  EXPECT_NEAR(absurd.translation().x(), ConstantVelocityModel::kMaxExtrapolation, 1e-9);
 }
 
 TEST(CorrectionSize, MeasuresTranslationAndAngle) {

@@ -196,19 +196,62 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
   }
 }
 
-TEST(OdometryPipeline, SuddenJumpOfTheSensorIsDetected) {
+// From frame 8 on the sensor is 4 m further along than constant velocity predicts (a dropped stretch
+// of data, a keyframe gap). The scan still overlaps the map and registers well, so it must be followed,
+// not rejected for its size (a hand-held turn or a sparse keyframe stream looks just like this).
+TEST(OdometryPipeline, SuddenJumpThatTheScanSupportsIsFollowed) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const auto scene = swicp::test::street();
-  // From frame 8 on the sensor is 4 m further along than constant velocity predicts (a dropped
-  // stretch of data): a correction beyond max_correction_translation (1.5 m) must not be accepted.
   const auto truth = [](std::size_t i) {
     Eigen::Isometry3d p = drivePose(i);
     if (i >= 8) p.translation().x() += 4.0;
     return p;
   };
-  const DriveResult run = drive(pipeline, 10, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run = drive(pipeline, 12, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  for (std::size_t i = 8; i < 12; ++i) {
+    EXPECT_FALSE(run.frames[i].fallback) << "frame " << i << " " << swicp::odometry::fallbackReasonName(run.frames[i].reason);
+    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+  }
+}
+
+// The old car-like bound is still available on request, and then rejects the same jump.
+TEST(OdometryPipeline, ExplicitCorrectionBoundRejectsTheJump) {
+  OdometryConfig config = testConfig();
+  config.odometry.max_correction_translation = 1.5;
+  OdometryPipeline pipeline(config, std::nullopt);
+  const auto scene = swicp::test::street();
+  const auto truth = [](std::size_t i) {
+    Eigen::Isometry3d p = drivePose(i);
+    if (i >= 8) p.translation().x() += 4.0;
+    return p;
+  };
+  const DriveResult run = drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
   EXPECT_TRUE(run.frames[8].fallback);
+  EXPECT_EQ(run.frames[8].reason, FallbackReason::implausible_update);
   EXPECT_TRUE(run.frames[8].pose.matrix().allFinite());
+}
+
+// A hand-held turn that constant velocity misses: after a steady drive the sensor is suddenly yawed by
+// 40° more than predicted. The recovery search must find it and say so in the frame's diagnostics.
+TEST(OdometryPipeline, RecoverySearchFindsAnUnpredictedTurn) {
+  OdometryPipeline pipeline(testConfig(), std::nullopt);
+  const auto scene = swicp::test::street();
+  const double turn = 40.0 * std::numbers::pi / 180.0;
+  const auto truth = [&](std::size_t i) {
+    Eigen::Isometry3d p = drivePose(i);
+    if (i >= 8) p.rotate(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()));
+    return p;
+  };
+  const DriveResult run = drive(pipeline, 11, [&](std::size_t i) { return scene.scan(truth(i), 700 + static_cast<std::uint32_t>(i)); });
+  const FrameResult& turned = run.frames[8];
+  EXPECT_FALSE(turned.fallback) << swicp::odometry::fallbackReasonName(turned.reason);
+  EXPECT_TRUE(turned.recovered);
+  EXPECT_NE(turned.hypothesis, "prediction");
+  for (std::size_t i = 8; i < 11; ++i) {
+    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+    const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
+    EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
+  }
 }
 
 // Starting at 25 m/s with the velocity unknown, on a highway whose forward direction only a few posts

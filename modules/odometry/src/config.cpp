@@ -13,7 +13,7 @@ namespace swicp::odometry {
 
 namespace {
 
-using Field = std::variant<double*, int*, bool*>;
+using Field = std::variant<double*, int*, bool*, std::optional<double>*>;  // optional: "auto" or a number
 
 /// One key: where it lives in the aggregate and the range it must fall in.
 struct Binding {
@@ -32,10 +32,18 @@ const std::vector<Binding>& bindings() {
       {"odometry", "min_range", 0.0, 50.0, "drop returns closer than this (m), e.g. the ego vehicle",
        SWICP_FIELD(odometry.min_range)},
       {"odometry", "max_range", 1.0, 1000.0, "drop returns farther than this (m)", SWICP_FIELD(odometry.max_range)},
-      {"odometry", "map_voxel_size", 0.01, 10.0, "voxel of the label-preserving subset inserted into the map (m)",
+      {"odometry", "map_voxel_size", 0.01, 10.0,
+       "voxel of the label-preserving subset inserted into the map (m); auto: 0.8 m scaled by the scan (docs/config.md)",
        SWICP_FIELD(odometry.map_voxel_size)},
       {"odometry", "registration_voxel_size", 0.01, 20.0,
-       "voxel of the coarser subset that is registered (m); >= map_voxel_size", SWICP_FIELD(odometry.registration_voxel_size)},
+       "voxel of the coarser subset that is registered (m); >= map_voxel_size; auto: 1.5 m scaled by the scan",
+       SWICP_FIELD(odometry.registration_voxel_size)},
+      {"odometry", "auto_reference_range", 1.0, 1000.0,
+       "auto sizes: a first scan whose 90th-percentile range is below this (m) gets proportionally finer voxels",
+       SWICP_FIELD(odometry.auto_reference_range)},
+      {"odometry", "auto_min_points", 6, 1e6,
+       "auto sizes: voxels shrink further until the registration subset keeps at least this many points",
+       SWICP_FIELD(odometry.auto_min_points)},
       {"odometry", "deskew", 0, 1, "motion-compensate scans that have per-point times (constant velocity)",
        SWICP_FIELD(odometry.deskew)},
       {"odometry", "scan_period", 0.001, 10.0, "sweep duration (s) when the sequence has no times.txt",
@@ -43,7 +51,8 @@ const std::vector<Binding>& bindings() {
       {"odometry", "deskew_reference", 0.0, 1.0,
        "fraction of the sweep at which a frame's pose is defined (0 = first return, 0.5 = mid-sweep)",
        SWICP_FIELD(odometry.deskew_reference)},
-      {"odometry", "initial_threshold", 0.05, 50.0, "correspondence distance before any model error is known (m)",
+      {"odometry", "initial_threshold", 0.05, 50.0,
+       "correspondence distance before any model error is known (m); auto: 2 m scaled like the voxels",
        SWICP_FIELD(odometry.initial_threshold)},
       {"odometry", "min_threshold", 0.01, 50.0, "lower clamp of the adaptive correspondence distance (m)",
        SWICP_FIELD(odometry.min_threshold)},
@@ -56,6 +65,14 @@ const std::vector<Binding>& bindings() {
        "speed x scan period, keeping the best point-to-point fit (m/s; 0 = off)",
        SWICP_FIELD(odometry.startup_max_speed)},
       {"odometry", "startup_step", 0.05, 10.0, "spacing of the startup offsets (m)", SWICP_FIELD(odometry.startup_step)},
+      {"odometry", "recovery", 0, 1,
+       "a poorly supported registration is retried from other hypotheses (zero motion, scaled prediction, "
+       "rotations about each axis) and the best-fitting one kept",
+       SWICP_FIELD(odometry.recovery)},
+      {"odometry", "recovery_max_rotation", 0.0, 180.0, "largest rotation hypothesis about each axis (degrees; 0 = none)",
+       SWICP_FIELD(odometry.recovery_max_rotation)},
+      {"odometry", "recovery_rotation_step", 1.0, 180.0, "spacing of the rotation hypotheses (degrees)",
+       SWICP_FIELD(odometry.recovery_rotation_step)},
       {"odometry", "min_points", 6, 1e7, "registration subsets smaller than this fall back to the prediction",
        SWICP_FIELD(odometry.min_points)},
       {"odometry", "min_correspondences", 6, 1e7, "fewer weighted correspondences fall back to the prediction",
@@ -66,10 +83,11 @@ const std::vector<Binding>& bindings() {
       {"odometry", "min_relative_inlier_ratio", 0.0, 1.0,
        "inlier ratio below this fraction of its recent average falls back (overlap collapsed: wrong place)",
        SWICP_FIELD(odometry.min_relative_inlier_ratio)},
-      {"odometry", "max_correction_translation", 0.01, 100.0,
-       "a registration moving the pose farther than this from the prediction is rejected (m)",
+      {"odometry", "max_correction_translation", 0.0, 100.0,
+       "reject a registration moving the pose farther than this from the prediction (m); 0 = no bound: a "
+       "well-supported registration is never rejected for its size",
        SWICP_FIELD(odometry.max_correction_translation)},
-      {"odometry", "max_correction_rotation", 0.01, 180.0, "likewise for the rotation (degrees)",
+      {"odometry", "max_correction_rotation", 0.0, 180.0, "likewise for the rotation (degrees; 0 = no bound)",
        SWICP_FIELD(odometry.max_correction_rotation)},
       {"odometry", "require_convergence", 0, 1, "reject frames whose ICP hit max_iterations",
        SWICP_FIELD(odometry.require_convergence)},
@@ -108,13 +126,19 @@ std::string defaultText(const Binding& b) {
   const Field f = b.field(defaults);
   if (const auto* d = std::get_if<double*>(&f)) return formatNumber(**d);
   if (const auto* i = std::get_if<int*>(&f)) return std::to_string(**i);
+  if (const auto* o = std::get_if<std::optional<double>*>(&f)) return **o ? formatNumber(***o) : "auto";
   return *std::get<bool*>(f) ? "true" : "false";
 }
 
 std::string rangeText(const Binding& b) {
   OdometryConfig scratch;
-  if (std::holds_alternative<bool*>(b.field(scratch))) return "true|false";
-  return "[" + formatNumber(b.min) + ", " + formatNumber(b.max) + "]";
+  const Field f = b.field(scratch);
+  if (std::holds_alternative<bool*>(f)) return "true|false";
+  const std::string interval = "[" + formatNumber(b.min) + ", " + formatNumber(b.max) + "]";
+  if (!std::holds_alternative<std::optional<double>*>(f)) return interval;
+  std::string text = "auto | ";  // appended, not operator+: GCC 12 warns falsely (-Wrestrict) on the latter
+  text += interval;
+  return text;
 }
 
 std::string where(const IniDocument& doc, const IniEntry& entry, const std::string& section) {
@@ -139,6 +163,14 @@ void assign(const Binding& b, const IniEntry& entry, const std::string& place, O
     const long v = parseInteger(entry.value, place);
     checkRange(static_cast<double>(v), b, place);
     **i = static_cast<int>(v);
+  } else if (auto* const* o = std::get_if<std::optional<double>*>(&f)) {
+    if (entry.value == "auto") {
+      (*o)->reset();
+      return;
+    }
+    const double v = parseFiniteDouble(entry.value, place);
+    checkRange(v, b, place);
+    **o = v;
   } else {
     *std::get<bool*>(f) = parseBool(entry.value, place);
   }
@@ -181,7 +213,8 @@ void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
 void checkConsistency(const IniDocument& doc, const OdometryConfig& c) {
   const auto bad = [&](const std::string& message) { throw Error(doc.path().string() + ": " + message); };
   if (c.odometry.min_range >= c.odometry.max_range) bad("odometry.min_range must be below odometry.max_range");
-  if (c.odometry.registration_voxel_size < c.odometry.map_voxel_size) {
+  const auto& o = c.odometry;
+  if (o.registration_voxel_size && o.map_voxel_size && *o.registration_voxel_size < *o.map_voxel_size) {
     bad("odometry.registration_voxel_size must be >= odometry.map_voxel_size");
   }
   if (c.odometry.min_threshold > c.odometry.max_threshold) bad("odometry.min_threshold must be <= odometry.max_threshold");

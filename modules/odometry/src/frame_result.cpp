@@ -29,7 +29,7 @@ void FramesCsvWriter::open(const std::filesystem::path& file) {
   std::ostringstream header;
   header << "frame,points_in,points_used,correspondences,iterations";
   for (const auto name : kCategoryNames) header << ",weight_" << name;
-  header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms";
+  header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,recovered,hypothesis";
   out_.append(header.str());
 }
 
@@ -43,7 +43,7 @@ void FramesCsvWriter::append(const FrameResult& r) {
       << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
       << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
       << finite(r.rms_residual) << ',' << finite(r.eigen_ratio) << ',' << std::fixed << std::setprecision(3)
-      << finite(r.cpu_ms);
+      << finite(r.cpu_ms) << ',' << (r.recovered ? 1 : 0) << ',' << r.hypothesis;
   out_.append(row.str());  // whole rows only, even when the disk fills up
 }
 

@@ -16,8 +16,27 @@ bool isValidPose(const Eigen::Isometry3d& pose) {
   return (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && std::abs(r.determinant() - 1.0) < 1e-6;
 }
 
-void ConstantVelocityModel::update(const Eigen::Isometry3d& previous_pose, const Eigen::Isometry3d& current_pose) {
+Eigen::Isometry3d scaledMotion(const Eigen::Isometry3d& motion, double factor) {
+  if (factor == 1.0) return motion;
+  const Eigen::AngleAxisd rotation(motion.rotation());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(factor * rotation.angle(), rotation.axis()).toRotationMatrix();
+  out.translation() = factor * motion.translation();
+  return out;
+}
+
+Eigen::Isometry3d ConstantVelocityModel::predictedMotion(double interval) const {
+  if (!(interval > 0.0) || !(interval_ > 0.0)) return motion_;
+  const double ratio = interval / interval_;
+  // Equal intervals (a steady 10 Hz stream) keep the per-frame prediction exactly.
+  if (std::abs(ratio - 1.0) < 1e-6) return motion_;
+  return scaledMotion(motion_, std::min(ratio, kMaxExtrapolation));
+}
+
+void ConstantVelocityModel::update(const Eigen::Isometry3d& previous_pose, const Eigen::Isometry3d& current_pose,
+                                   double interval) {
   motion_ = previous_pose.inverse() * current_pose;
+  interval_ = interval;
 }
 
 AdaptiveThreshold::AdaptiveThreshold(double initial, double min_threshold, double max_threshold, double min_motion,

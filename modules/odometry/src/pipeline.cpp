@@ -38,8 +38,8 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
     : config_(config),
       weights_(std::move(weights)),
       map_(std::make_shared<map::VoxelMap>(config.map)),
-      threshold_(config.odometry.initial_threshold, config.odometry.min_threshold, config.odometry.max_threshold,
-                 config.odometry.min_motion, config.odometry.max_range),
+      threshold_(config.odometry.initial_threshold.value_or(kCarInitialThreshold), config.odometry.min_threshold,
+                 config.odometry.max_threshold, config.odometry.min_motion, config.odometry.max_range),
       frame_period_(config.odometry.scan_period) {
   const auto& r = config_.registration;
   icp_.setTargetMap(map_);
@@ -59,7 +59,7 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
 
 OdometryPipeline::~OdometryPipeline() = default;
 
-void OdometryPipeline::setInitialPose(const Eigen::Isometry3d& pose) { pose_ = pose; }
+void OdometryPipeline::setInitialPose(const Eigen::Isometry3d& pose) { pose_ = pose, last_registered_ = pose; }
 
 void OdometryPipeline::setWeightFunction(SemanticICP<ScanPoint>::WeightFunction function) {
   weights_.reset();
@@ -73,6 +73,7 @@ void OdometryPipeline::setFramePeriod(double seconds) {
 OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
                                                        const Eigen::Isometry3d& predicted_motion) const {
   const auto& o = config_.odometry;
+  const ScanScale scale = scale_ ? *scale_ : chooseScanScale(scan, o);
   Subsets subsets;
   // Without times in the scan there are none in its crop either: skip the full-size cropped copy.
   if (o.deskew && started_ && hasPointTimes(scan)) {
@@ -80,12 +81,21 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
     if (hasPointTimes(cropped)) {
       cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
     }
-    subsets.map_points = voxelDownsample(cropped, o.map_voxel_size);
+    subsets.map_points = voxelDownsample(cropped, scale.map_voxel);
   } else {
-    subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, o.map_voxel_size);
+    subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, scale.map_voxel);
   }
-  subsets.source = voxelDownsample(subsets.map_points, o.registration_voxel_size);
+  subsets.source = voxelDownsample(subsets.map_points, scale.registration_voxel);
   return subsets;
+}
+
+void OdometryPipeline::resolveScale(const Cloud& scan) {
+  const auto& o = config_.odometry;
+  const ScanScale scale = chooseScanScale(scan, o);
+  // An empty or tiny first scan says nothing about the scene: decide on the next one.
+  if (scale.registration_points < static_cast<std::size_t>(o.min_points)) return;
+  scale_ = scale;
+  threshold_ = AdaptiveThreshold(scale.initial_threshold, o.min_threshold, o.max_threshold, o.min_motion, rotationLever());
 }
 
 FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
@@ -94,7 +104,8 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   FrameResult result;
   result.frame = frame;
   result.points_in = scan.size();
-  const Eigen::Isometry3d predicted_motion = velocity_.predictedMotion();
+  if (!scale_) resolveScale(scan);
+  const Eigen::Isometry3d predicted_motion = velocity_.predictedMotion(frame_period_);
   const Eigen::Isometry3d prediction = pose_ * predicted_motion;
   const Subsets subsets = preprocess(scan, predicted_motion);
   result.points_used = subsets.source.size();
@@ -113,18 +124,23 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   const Eigen::Isometry3d previous = pose_;
   result.fallback = outcome.reason != FallbackReason::none;
   result.reason = outcome.reason;
+  result.hypothesis = outcome.hypothesis;
+  result.recovered = !result.fallback && outcome.hypothesis != "prediction";
   if (!result.fallback) {
     // The model error is measured against the guess ICP started from (the startup search's offset).
     if (registered) accept(outcome.pose, outcome.start);
     pose_ = outcome.pose;
+    last_registered_ = pose_;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
     ++consecutive_failures_;
     const bool enough_points = subsets.source.size() >= static_cast<std::size_t>(config_.odometry.min_points);
-    if (consecutive_failures_ >= config_.odometry.reset_after_failures && enough_points) {
+    const bool give_up = consecutive_failures_ >= config_.odometry.reset_after_failures || beyondMapReach(pose_);
+    if (give_up && enough_points) {
       resetMap();
+      last_registered_ = pose_;
       result.map_reset = true;
       updateMap(subsets.map_points, pose_, frame);
     } else if (insertsOnFallback(outcome.reason)) {
@@ -141,28 +157,65 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
 
 OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& source, const Eigen::Isometry3d& prediction,
                                                               std::size_t frame, FrameResult& result) {
-  const bool search = !velocity_known_ && config_.odometry.startup_max_speed > 0.0;
-  Registration outcome =
-      search ? registerAtStartup(source, prediction, frame, result) : registerFrom(source, prediction, frame, result);
+  const auto& o = config_.odometry;
+  const bool startup = !velocity_known_ && o.startup_max_speed > 0.0;
+  Registration outcome = startup ? registerAtStartup(source, prediction, frame, result)
+                                 : registerFrom(source, prediction, prediction, normalRun(), frame, result);
+  if (o.recovery && poorlySupported(outcome, prediction, source.size(), result)) {
+    const FrameResult primary_result = result;
+    outcome = searchHypotheses(source, prediction, hypotheses(prediction, false), outcome, primary_result, frame, result);
+  }
   if (outcome.reason == FallbackReason::none) {
     // Consecutive frames overlap alike; a sudden collapse of the ratio is what a wrong-place scan shows.
     const double ratio = static_cast<double>(result.correspondences) / static_cast<double>(source.size());
     inlier_ratio_average_ = inlier_ratio_average_ == 0.0 ? ratio : 0.8 * inlier_ratio_average_ + 0.2 * ratio;
+    rms_average_ = rms_average_ == 0.0 ? result.rms_residual : 0.8 * rms_average_ + 0.2 * result.rms_residual;
   }
   return outcome;
 }
 
-OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& source, const Eigen::Isometry3d& prediction,
+double OdometryPipeline::expectedInlierRatio(const Eigen::Isometry3d& prediction) const {
+  // Consecutive frames overlap alike, unless the sensor is predicted to have moved a good part of the
+  // scan's extent (a keyframe gap of 30 m with returns out to 28 m leaves half the scan outside the
+  // map): the recent ratio is then scaled by the expected overlap, 1 - d / (2 p90), at least 10 %.
+  // A scan from a wrong place with a short predicted motion still has to meet the full ratio.
+  if (!scale_ || scale_->range_p90 <= 0.0) return inlier_ratio_average_;
+  const double travel = (pose_.inverse() * prediction).translation().norm();
+  return inlier_ratio_average_ * std::clamp(1.0 - travel / (2.0 * scale_->range_p90), 0.1, 1.0);
+}
+
+bool OdometryPipeline::beyondMapReach(const Eigen::Isometry3d& prediction) const {
+  // Predicted farther from the last registered pose than the scan reaches: this scan cannot overlap the
+  // map any more, and waiting reset_after_failures frames for it only loses more of the trajectory.
+  return scale_ && scale_->range_p90 > 0.0 &&
+         (last_registered_.inverse() * prediction).translation().norm() > scale_->range_p90;
+}
+
+double OdometryPipeline::rotationLever() const {
+  // KISS-ICP measures a rotation error at max_range, the far end of a car LiDAR's scan. A hand-held scan
+  // in a courtyard ends at 15 m whatever max_range says: its far end is taken as 4 x the first scan's
+  // 90th-percentile range (KITTI: p90 26 m, farthest returns 80-100 m), never beyond max_range.
+  const double range = config_.odometry.max_range;
+  return scale_ && scale_->range_p90 > 0.0 ? std::min(range, 4.0 * scale_->range_p90) : range;
+}
+
+OdometryPipeline::IcpRun OdometryPipeline::normalRun() const {
+  return {threshold_.value(), config_.registration.max_iterations};
+}
+
+OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& source, const Eigen::Isometry3d& start,
+                                                              const Eigen::Isometry3d& prediction, const IcpRun& run,
                                                               std::size_t frame, FrameResult& result) {
   Registration outcome;
   outcome.pose = prediction;
-  outcome.start = prediction;
+  outcome.start = start;
   Cloud aligned;
   try {
     icp_.setInputSource(std::make_shared<Cloud>(source));
-    icp_.setMaxCorrespondenceDistance(threshold_.value());
+    icp_.setMaxCorrespondenceDistance(run.threshold);
+    icp_.setMaximumIterations(run.max_iterations);
     icp_.setFrameIndex(frame);
-    icp_.align(aligned, prediction.matrix().cast<float>());
+    icp_.align(aligned, start.matrix().cast<float>());
   } catch (const std::exception& e) {
     result.detail = e.what();
     outcome.reason = FallbackReason::registration_error;
@@ -171,6 +224,7 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   const RegistrationReport& report = icp_.report();
   result.iterations = report.iterations;
   result.correspondences = report.correspondences;
+  outcome.converged = report.converged;
   const double largest = report.eigenvalues.maxCoeff();
   result.eigen_ratio = largest > 0.0 ? std::max(report.eigenvalues.minCoeff(), 0.0) / largest : 0.0;
   // The solver flags directions it held; the ratio check also catches a system that is merely
@@ -191,6 +245,7 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   }
   // Float registration output: re-orthonormalise the rotation before chaining in double.
   registered.linear() = Eigen::Quaterniond(registered.rotation()).normalized().toRotationMatrix();
+  outcome.icp_result = registered;
   outcome.reason = check(registered, prediction, source.size(), result);
   if (outcome.reason == FallbackReason::none) outcome.pose = registered;
   return outcome;
@@ -203,24 +258,25 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
     return FallbackReason::too_few_correspondences;
   }
   const double inlier_ratio = static_cast<double>(result.correspondences) / static_cast<double>(source_size);
-  if (inlier_ratio < o.min_inlier_ratio || inlier_ratio < o.min_relative_inlier_ratio * inlier_ratio_average_) {
+  if (inlier_ratio < o.min_inlier_ratio ||
+      inlier_ratio < o.min_relative_inlier_ratio * expectedInlierRatio(prediction)) {
     return FallbackReason::low_inlier_ratio;
   }
   if (o.require_convergence && !icp_.hasConverged()) return FallbackReason::not_converged;
-  // Before the first accepted registration the velocity is unknown (the prediction is "standing
-  // still"), so a large correction is expected, e.g. at highway speed, and must not be rejected.
+  // Optional car-like bounds (0 = off, the default). Before the first accepted registration the
+  // velocity is unknown (the prediction is "standing still"), so they never apply then.
   const CorrectionSize correction = correctionSize(prediction.inverse() * registered);
-  if (velocity_known_ && (correction.translation > o.max_correction_translation ||
-                          correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0)) {
-    return FallbackReason::implausible_update;
-  }
+  const bool too_far = o.max_correction_translation > 0.0 && correction.translation > o.max_correction_translation;
+  const bool too_turned = o.max_correction_rotation > 0.0 &&
+                          correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0;
+  if (velocity_known_ && (too_far || too_turned)) return FallbackReason::implausible_update;
   if (result.degenerate && o.degenerate_fallback) return FallbackReason::degenerate;
   return FallbackReason::none;
 }
 
 void OdometryPipeline::accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction) {
   threshold_.update(prediction.inverse() * registered, pose_.inverse() * registered);
-  velocity_.update(pose_, registered);
+  velocity_.update(pose_, registered, frame_period_);
   velocity_known_ = true;
 }
 
@@ -241,6 +297,7 @@ void OdometryPipeline::resetMap() {
   map_->clear();
   threshold_.reset();
   inlier_ratio_average_ = 0.0;
+  rms_average_ = 0.0;
   velocity_known_ = false;
 }
 

@@ -56,6 +56,15 @@ void printProgress(std::size_t done, std::size_t total, std::size_t frame, doubl
   std::fflush(stderr);
 }
 
+/// Says once which sizes `auto` chose: a user whose scans are unlike the defaults' must see why.
+void printScale(const ScanScale& scale, bool progress) {
+  std::fprintf(stderr,
+               "%ssizes: map voxel %.3g m, registration voxel %.3g m, initial threshold %.3g m "
+               "(first scan: 90th-percentile range %.1f m, %zu registration points)\n",
+               progress ? "\n" : "", scale.map_voxel, scale.registration_voxel, scale.initial_threshold,
+               scale.range_p90, scale.registration_points);
+}
+
 void writeEvaluation(const RunOptions& options, const io::Sequence& sequence, std::size_t start, std::size_t end,
                      RunSummary& summary) {
   const auto& gt_all = *sequence.groundTruth();
@@ -112,7 +121,9 @@ RunSummary runSequence(const RunOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   for (std::size_t i = options.start; i < end; ++i) {
     if (i > options.start && times.size() == sequence.size()) pipeline.setFramePeriod(times[i] - times[i - 1]);
+    const bool had_scale = pipeline.scanScale().has_value();
     const FrameResult result = pipeline.process(sequence.readScan(i), i);
+    if (!had_scale && pipeline.scanScale() && !options.quiet) printScale(*pipeline.scanScale(), options.progress);
     const Eigen::Isometry3d in_gt_frame = convention.toGt(result.pose);
     writers.poses.append(in_gt_frame);
     writers.poses_lidar.append(result.pose);
@@ -120,6 +131,7 @@ RunSummary runSequence(const RunOptions& options) {
     writers.frames.append(result);
     summary.poses.push_back(in_gt_frame);
     summary.poses_lidar.push_back(result.pose);
+    summary.frame_results.push_back(result);
     summary.fallbacks += result.fallback ? 1 : 0;
     summary.degenerate += result.degenerate ? 1 : 0;
     runtimes.push_back(result.runtime_ms);

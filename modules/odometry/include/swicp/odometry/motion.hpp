@@ -19,17 +19,33 @@ CorrectionSize correctionSize(const Eigen::Isometry3d& delta);
 /// True when every coefficient is finite and the rotation part is orthonormal with det +1.
 bool isValidPose(const Eigen::Isometry3d& pose);
 
-/// Constant velocity: the last frame-to-frame motion is assumed to repeat.
+/// Constant velocity in time, not per frame: the last accepted motion and the time it took. Keyframes
+/// and dropped frames come at irregular intervals (a real OS1-64 keyframe stream: 0.1-21 s apart), so
+/// the next motion is the last one rescaled to the next interval. On those keyframes the rescaled
+/// motion predicts the next one ~7x better in the median than the per-frame one (0.20 vs 1.36 m); a
+/// vehicle that stopped during a long gap is what the recovery search (zero motion, other scalings,
+/// the per-frame motion) is for. Extrapolation is bounded to kMaxExtrapolation observed intervals only
+/// against absurd frame times.
 class ConstantVelocityModel {
  public:
-  /// Motion of the next frame (identity until a frame has been accepted).
-  [[nodiscard]] const Eigen::Isometry3d& predictedMotion() const { return motion_; }
-  void update(const Eigen::Isometry3d& previous_pose, const Eigen::Isometry3d& current_pose);
-  void reset() { motion_.setIdentity(); }
+  static constexpr double kMaxExtrapolation = 100.0;
+
+  /// Motion expected over the next `interval` seconds (identity until a frame has been accepted).
+  /// A non-positive or unknown interval means "one observed interval" (the per-frame model).
+  [[nodiscard]] Eigen::Isometry3d predictedMotion(double interval) const;
+  /// The last observed motion and how long it took (s; <= 0 when unknown).
+  void update(const Eigen::Isometry3d& previous_pose, const Eigen::Isometry3d& current_pose, double interval);
+  void reset() { motion_.setIdentity(), interval_ = 0.0; }
+  [[nodiscard]] const Eigen::Isometry3d& lastMotion() const { return motion_; }
 
  private:
   Eigen::Isometry3d motion_ = Eigen::Isometry3d::Identity();
+  double interval_ = 0.0;
 };
+
+/// `motion` scaled by `factor` along its screw-free interpolation: rotation angle and translation both
+/// times `factor` (factor 1 returns `motion` unchanged, bit for bit).
+Eigen::Isometry3d scaledMotion(const Eigen::Isometry3d& motion, double factor);
 
 /// KISS-ICP's adaptive threshold: the point deviation a pose correction causes at range `max_range`
 /// (≈ 2·r·sin(θ/2) + |t|), accumulated over frames that moved at least `min_motion`; the threshold is

@@ -1,14 +1,20 @@
 #pragma once
 // The per-frame odometry pipeline (scan-to-local-map):
 //   range crop -> deskew (when the scan has per-point times) -> label-preserving voxel subsets (map,
-//   registration) -> constant-velocity prediction -> SemanticICP against the VoxelMap with the
-//   WeightPipeline as weight function -> sanity checks -> accept, or fall back to the prediction and
-//   flag -> map update -> prune beyond the map radius.
+//   registration; `auto` sizes from the first scan, scan_scale.hpp) -> constant-velocity prediction
+//   (in time: irregular frame intervals rescale it) -> SemanticICP against the VoxelMap with the
+//   WeightPipeline as weight function -> support checks -> a poorly supported result is retried from
+//   other hypotheses (recovery_search.cpp) -> accept, or fall back to the prediction and flag -> map
+//   update -> prune beyond the map radius.
+// Acceptance comes from support (inlier ratio, its recent average), never from the size of the motion:
+// a hand-held sensor turns 50° between keyframes and a car covers 60 m between sparse ones.
 // Poses chain in double precision: T_t = T_{t-1} · ΔT (LiDAR frame). No pose that is not finite and
 // rigid is ever accepted.
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -17,6 +23,7 @@
 #include "swicp/odometry/frame_result.hpp"
 #include "swicp/odometry/motion.hpp"
 #include "swicp/odometry/preprocess.hpp"
+#include "swicp/odometry/scan_scale.hpp"
 #include "swicp/registration/semantic_icp.hpp"
 #include "swicp/weighting/weight_pipeline.hpp"
 
@@ -36,7 +43,8 @@ class OdometryPipeline {
   /// Replaces the weight function (e.g. a custom policy without a plugin); the weight-mass columns
   /// then stay 0. An empty function means uniform weights.
   void setWeightFunction(SemanticICP<ScanPoint>::WeightFunction function);
-  /// Sweep duration used for deskewing (s); the config's scan_period until set.
+  /// Time since the previous frame (s), for the prediction and deskewing; the config's scan_period
+  /// until set. Call before each process() when frame times are known (times.txt, timestamps).
   void setFramePeriod(double seconds);
 
   /// Registers one scan (sensor frame) and returns what happened; never throws for bad geometry.
@@ -45,6 +53,8 @@ class OdometryPipeline {
   [[nodiscard]] const Eigen::Isometry3d& pose() const { return pose_; }
   [[nodiscard]] const map::VoxelMap& localMap() const { return *map_; }
   [[nodiscard]] double threshold() const { return threshold_.value(); }
+  /// The sizes in use (resolved `auto` values); unset until the first usable scan.
+  [[nodiscard]] const std::optional<ScanScale>& scanScale() const { return scale_; }
 
  private:
   struct Subsets {
@@ -55,21 +65,62 @@ class OdometryPipeline {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d start = Eigen::Isometry3d::Identity();  // the guess ICP started from
     FallbackReason reason = FallbackReason::none;
+    bool converged = false;
+    std::optional<Eigen::Isometry3d> icp_result;  // what ICP returned, accepted or not (when finite)
+    std::string hypothesis = "prediction";  // where the winning ICP started (recovery_search.cpp)
     EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  };
+  /// One starting guess of the recovery search.
+  struct Hypothesis {
+    std::string name;
+    Eigen::Isometry3d start;
+    EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  };
+  /// How one ICP run is set up.
+  struct IcpRun {
+    double threshold;  // m
+    int max_iterations;
   };
 
   [[nodiscard]] Subsets preprocess(const Cloud& scan, const Eigen::Isometry3d& predicted_motion) const;
+  void resolveScale(const Cloud& scan);
   Registration registerScan(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
                             FrameResult& result);
-  /// One ICP run from `start`, checked against `start`; does not touch the pipeline's state.
-  Registration registerFrom(const Cloud& source, const Eigen::Isometry3d& start, std::size_t frame,
-                            FrameResult& result);
-  /// While the velocity is unknown: ICP from forward offsets too, keeping the best overlap (startup_search.cpp).
+  /// One ICP run from `start`, checked against `prediction`; does not touch the pipeline's state.
+  Registration registerFrom(const Cloud& source, const Eigen::Isometry3d& start, const Eigen::Isometry3d& prediction,
+                            const IcpRun& run, std::size_t frame, FrameResult& result);
+  [[nodiscard]] IcpRun normalRun() const;
+  /// Range (m) at which a rotation error is measured (adaptive threshold, recovery trigger).
+  [[nodiscard]] double rotationLever() const;
+  /// True when `outcome` should be verified against other hypotheses (recovery_search.cpp).
+  [[nodiscard]] bool poorlySupported(const Registration& outcome, const Eigen::Isometry3d& prediction,
+                                     std::size_t source_size, const FrameResult& result) const;
+  /// The inlier ratio a good registration should reach: the recent average, scaled by the overlap the
+  /// predicted motion leaves.
+  [[nodiscard]] double expectedInlierRatio(const Eigen::Isometry3d& prediction) const;
+  /// True when `prediction` lies farther from the last registered pose than the scan reaches.
+  [[nodiscard]] bool beyondMapReach(const Eigen::Isometry3d& prediction) const;
+  /// The hypotheses besides the prediction: forward offsets while the velocity is unknown, zero and
+  /// rescaled motion, rotations about each axis.
+  [[nodiscard]] std::vector<Hypothesis> hypotheses(const Eigen::Isometry3d& prediction, bool startup_offsets) const;
+  /// Registers from every hypothesis (coarse, widened distance, on a subsample), refines the best ones
+  /// and returns the best-fitting accepted result, or `primary` when nothing fits better.
+  Registration searchHypotheses(const Cloud& source, const Eigen::Isometry3d& prediction,
+                                const std::vector<Hypothesis>& candidates, const Registration& primary,
+                                const FrameResult& primary_result, std::size_t frame, FrameResult& result);
+  /// While the velocity is unknown: ICP from forward offsets too, keeping the best overlap.
   Registration registerAtStartup(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
                                  FrameResult& result);
   /// Σ min(d², cap²) over source points within max_range of the sensor, placed at `pose`; d = distance
   /// to the nearest map point.
   [[nodiscard]] double misfit(const Cloud& source, const Eigen::Isometry3d& pose, double cap, double max_range) const;
+  [[nodiscard]] double misfitCap() const;
+  /// Mean capped squared distance over the scan points that land near the map, and their fraction.
+  struct OverlapFit {
+    double mean = 0.0;
+    double observed_fraction = 0.0;
+  };
+  [[nodiscard]] OverlapFit overlapFit(const Cloud& source, const Eigen::Isometry3d& pose, double cap) const;
   [[nodiscard]] FallbackReason check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
                                      std::size_t source_size, const FrameResult& result) const;
   void accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction);
@@ -83,10 +134,13 @@ class OdometryPipeline {
   ConstantVelocityModel velocity_;
   AdaptiveThreshold threshold_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_registered_ = Eigen::Isometry3d::Identity();  // last pose the map agreed with
   double frame_period_;
   int consecutive_failures_ = 0;
   bool velocity_known_ = false;  // false until a registration was accepted (and after a map reset)
   double inlier_ratio_average_ = 0.0;  // exponential average over accepted frames (0: none yet)
+  double rms_average_ = 0.0;           // likewise for the rms point-to-plane residual
+  std::optional<ScanScale> scale_;     // resolved sizes, from the first usable scan
   bool started_ = false;
 };
 

@@ -9,6 +9,7 @@
 
 #include "swicp/eval/report.hpp"
 #include "swicp/io/poses.hpp"
+#include "swicp/odometry/frame_result.hpp"
 
 namespace swicp::odometry {
 
@@ -35,6 +36,7 @@ struct RunSummary {
   double p95_ms = 0.0;
   io::Trajectory poses;      // in the ground truth's frame (camera frame when calib.txt has Tr)
   io::Trajectory poses_lidar;
+  std::vector<FrameResult> frame_results;  // what frames.csv holds, one per frame
   std::optional<eval::EvaluationReport> metrics;  // when the sequence has ground truth
 };
 

@@ -1,0 +1,244 @@
+// Registration from more than one starting guess: the startup search and the recovery search.
+//
+// ICP converges to the nearest minimum. Where the prediction is far from the truth it settles on a
+// wrong one, and the frame then looks poorly supported (fewer inliers or a larger residual than recent frames,
+// or no convergence). That happens when the velocity is
+// unknown (the first frame; a car already at speed on a highway whose forward direction only a few
+// posts pin), when a hand-held sensor turns faster than constant velocity predicts, and across the
+// irregular gaps of keyframe streams. One mechanism covers them: register again from alternative
+// hypotheses and keep the result whose scan fits the map best.
+//
+// Fit = sum over scan points of the squared distance to the nearest map point, capped (misfitCap()).
+// Point-to-point on purpose: sliding along a road or a guard rail leaves point-to-plane residuals
+// unchanged, but moves the posts, signs and gantries away from their map points. The cap is above the
+// spacing of map points on any surface, so surfaces contribute only their sampling noise.
+//
+// Startup (velocity unknown): ICP from forward offsets up to startup_max_speed x frame interval, each a
+// full registration, ties to the smaller offset, only points within max_range - reach - cap of the
+// sensor scored (the band a moving sensor sees newly at its far end would favour the standing start).
+// Recovery: every hypothesis registered coarsely (a subsample, widened correspondence distance, few
+// iterations), the best kRefined refined with the normal settings, the primary result kept unless one
+// of them fits clearly better.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "swicp/odometry/pipeline.hpp"
+
+namespace swicp::odometry {
+
+namespace {
+
+constexpr std::size_t kCoarsePoints = 800;  // subsample size of the coarse stage
+constexpr int kCoarseIterations = 10;
+constexpr std::size_t kRefined = 2;         // coarse results refined at full resolution
+constexpr double kClearlyBetter = 0.98;     // a hypothesis must fit 2 % better to replace the primary
+constexpr double kRecoveryInlierDrop = 0.8;  // inlier ratio below this x its recent average: verify
+constexpr double kRecoveryResidualRise = 2.0;  // rms residual above this x its recent average: verify
+constexpr double kRecoveredResidualLimit = 3.0;  // a recovered result's rms above this x the average: rejected
+constexpr double kObservedRadius = 3.0;     // in misfit caps: farther from every map point = unobserved
+constexpr double kMinObserved = 0.1;        // a hypothesis must put this fraction of the scan on the map
+
+Cloud strided(const Cloud& source, std::size_t target) {
+  if (source.size() <= target) return source;
+  const std::size_t stride = (source.size() + target - 1) / target;
+  Cloud out;
+  out.header = source.header;
+  for (std::size_t i = 0; i < source.size(); i += stride) out.push_back(source[i]);
+  out.width = static_cast<std::uint32_t>(out.size());
+  out.height = 1;
+  return out;
+}
+
+std::string signedNumber(double value) {
+  std::ostringstream out;
+  out << (value > 0 ? "+" : "") << value;
+  return out.str();
+}
+
+}  // namespace
+
+double OdometryPipeline::misfit(const Cloud& source, const Eigen::Isometry3d& pose, double cap, double max_range) const {
+  const Eigen::Isometry3f placed = pose.cast<float>();
+  const auto radius = static_cast<float>(cap);
+  const auto range_sq = static_cast<float>(max_range * max_range);
+  double sum = 0.0;
+  for (const ScanPoint& p : source.points) {
+    if (p.getVector3fMap().squaredNorm() > range_sq) continue;
+    float sq = 0.0F;
+    sum += map_->nearest(placed * p.getVector3fMap(), radius, &sq) >= 0 ? static_cast<double>(sq) : cap * cap;
+  }
+  return sum;
+}
+
+OdometryPipeline::OverlapFit OdometryPipeline::overlapFit(const Cloud& source, const Eigen::Isometry3d& pose,
+                                                          double cap) const {
+  // A point with no map point within kObservedRadius caps lands where the map has never looked (beyond
+  // its frontier after a long keyframe gap): it says nothing about the pose and is not scored. Without
+  // this, a hypothesis that puts more of the scan inside the mapped area wins merely for that, since the
+  // ground fits at any horizontal offset.
+  const Eigen::Isometry3f placed = pose.cast<float>();
+  const auto observed_radius = static_cast<float>(kObservedRadius * cap);
+  const double cap_sq = cap * cap;
+  OverlapFit fit;
+  std::size_t observed = 0;
+  double sum = 0.0;
+  for (const ScanPoint& p : source.points) {
+    float sq = 0.0F;
+    if (map_->nearest(placed * p.getVector3fMap(), observed_radius, &sq) < 0) continue;
+    ++observed;
+    sum += std::min(static_cast<double>(sq), cap_sq);
+  }
+  fit.observed_fraction = source.empty() ? 0.0 : static_cast<double>(observed) / static_cast<double>(source.size());
+  fit.mean = observed > 0 ? sum / static_cast<double>(observed) : cap_sq;
+  return fit;
+}
+
+double OdometryPipeline::misfitCap() const {
+  // 1 m for car-size voxels (1.5 m); finer scans get a finer cap, never below the map's point spacing.
+  const double voxel = scale_ ? scale_->registration_voxel : kCarRegistrationVoxel;
+  return std::clamp(voxel * 2.0 / 3.0, 0.4, 1.0);
+}
+
+bool OdometryPipeline::poorlySupported(const Registration& outcome, const Eigen::Isometry3d& prediction,
+                                       std::size_t source_size, const FrameResult& result) const {
+  // Hitting the iteration cap: ICP is still sliding, typically along a weakly constrained direction.
+  if (outcome.reason != FallbackReason::none || !outcome.converged) return true;
+  const double ratio = static_cast<double>(result.correspondences) / static_cast<double>(source_size);
+  if (inlier_ratio_average_ > 0.0 && ratio < kRecoveryInlierDrop * expectedInlierRatio(prediction)) return true;
+  // Not the size of the correction: a hand-held turn or a keyframe gap is large and well supported.
+  return rms_average_ > 0.0 && result.rms_residual > kRecoveryResidualRise * rms_average_;
+}
+
+std::vector<OdometryPipeline::Hypothesis> OdometryPipeline::hypotheses(const Eigen::Isometry3d& prediction,
+                                                                       bool startup_offsets) const {
+  const auto& o = config_.odometry;
+  std::vector<Hypothesis> out;
+  if (startup_offsets) {
+    const double scene = scale_ && scale_->range_p90 > 0.0 ? scale_->range_p90 : o.max_range;
+    // Beyond half the scene's extent an offset start shares too little with the map to be scored.
+    const double reach = std::min(o.startup_max_speed * frame_period_, 0.5 * scene);
+    const int offsets = static_cast<int>(std::floor(reach / o.startup_step + 1e-9));
+    for (int k = 1; k <= offsets; ++k) {
+      const double ahead = k * o.startup_step;
+      out.push_back({"forward_" + signedNumber(ahead).substr(1), prediction * Eigen::Translation3d(ahead, 0.0, 0.0)});
+    }
+    return out;
+  }
+  if (velocity_known_) {
+    const Eigen::Isometry3d motion = pose_.inverse() * prediction;
+    for (const double factor : {0.0, 0.5, 1.5, 2.0}) {
+      out.push_back({factor == 0.0 ? "zero_motion" : "motion_x" + signedNumber(factor).substr(1),
+                     pose_ * scaledMotion(motion, factor)});
+    }
+    // The last motion as it was, when the time rescaling changed it (a long or short gap).
+    if (!velocity_.lastMotion().isApprox(motion, 1e-9)) out.push_back({"per_frame_motion", pose_ * velocity_.lastMotion()});
+  }
+  const std::array<std::pair<const char*, Eigen::Vector3d>, 3> axes = {
+      {{"yaw", Eigen::Vector3d::UnitZ()}, {"pitch", Eigen::Vector3d::UnitY()}, {"roll", Eigen::Vector3d::UnitX()}}};
+  const double step = o.recovery_rotation_step;
+  for (const auto& [name, axis] : axes) {
+    for (double angle = step; angle <= o.recovery_max_rotation + 1e-9; angle += step) {
+      for (const double sign : {1.0, -1.0}) {
+        const double radians = sign * angle * std::numbers::pi / 180.0;
+        out.push_back({std::string(name) + signedNumber(sign * angle), prediction * Eigen::AngleAxisd(radians, axis)});
+      }
+    }
+  }
+  return out;
+}
+
+OdometryPipeline::Registration OdometryPipeline::searchHypotheses(const Cloud& source,
+                                                                  const Eigen::Isometry3d& prediction,
+                                                                  const std::vector<Hypothesis>& candidates,
+                                                                  const Registration& primary,
+                                                                  const FrameResult& primary_result, std::size_t frame,
+                                                                  FrameResult& result) {
+  const auto& o = config_.odometry;
+  const double cap = misfitCap();
+  const Cloud coarse_source = strided(source, kCoarsePoints);
+  const double initial = scale_ ? scale_->initial_threshold : kCarInitialThreshold;
+  // Widened: a well-tracked car runs at a few decimetres, too little to pull in a missed turn.
+  const double tau = threshold_.value();
+  const IcpRun wide{std::clamp(2.0 * std::max(tau, initial), tau, std::max(tau, o.max_threshold)), kCoarseIterations};
+
+  struct Coarse {
+    std::size_t index;
+    Eigen::Isometry3d pose;
+    double fit;
+    EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  };
+  std::vector<Coarse, Eigen::aligned_allocator<Coarse>> coarse;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    FrameResult scratch = result;
+    const Registration r = registerFrom(coarse_source, candidates[i].start, prediction, wide, frame, scratch);
+    if (r.reason != FallbackReason::none) continue;
+    const OverlapFit fit = overlapFit(source, r.pose, cap);
+    if (fit.observed_fraction >= kMinObserved) coarse.push_back({i, r.pose, fit.mean});
+  }
+  std::stable_sort(coarse.begin(), coarse.end(), [](const Coarse& a, const Coarse& b) { return a.fit < b.fit; });
+
+  Registration best = primary;
+  result = primary_result;
+  // A hypothesis must fit clearly better than what ICP made of the prediction, even when that failed its
+  // checks: on a long, straight road "standing still" passes them too, and once taken it repeats.
+  const bool primary_ran = primary.icp_result.has_value();
+  double best_fit = primary_ran ? overlapFit(source, *primary.icp_result, cap).mean : 0.0;
+  bool have_best = primary_ran;
+  for (std::size_t k = 0; k < std::min(kRefined, coarse.size()); ++k) {
+    FrameResult trial = primary_result;
+    Registration refined = registerFrom(source, coarse[k].pose, prediction, normalRun(), frame, trial);
+    if (refined.reason != FallbackReason::none) continue;
+    const double fit = overlapFit(source, refined.pose, cap).mean;
+    if (have_best && fit >= kClearlyBetter * best_fit) continue;
+    refined.hypothesis = candidates[coarse[k].index].name;
+    refined.start = prediction;  // the model error is the prediction's, however the search got there
+    best = refined;
+    best_fit = fit;
+    have_best = true;
+    result = trial;
+  }
+  // A hypothesis that fits unlike recent frames did is not trusted (the scan may show another place, or
+  // a gap too long to bridge); the prediction is the better guess and the map stays clean.
+  if (best.reason == FallbackReason::none && best.hypothesis != "prediction" && rms_average_ > 0.0 &&
+      result.rms_residual > kRecoveredResidualLimit * rms_average_) {
+    best.reason = FallbackReason::low_inlier_ratio;
+    best.pose = prediction;
+    result.detail = "recovery: best hypothesis (" + best.hypothesis + ") leaves an rms residual far above recent frames";
+  }
+  return best;
+}
+
+OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& source,
+                                                                   const Eigen::Isometry3d& prediction,
+                                                                   std::size_t frame, FrameResult& result) {
+  const auto& o = config_.odometry;
+  const std::vector<Hypothesis> offsets = hypotheses(prediction, true);
+  const double reach = offsets.empty() ? 0.0 : (prediction.inverse() * offsets.back().start).translation().norm();
+  const double cap = misfitCap();
+  const double scored_range = std::max(0.0, o.max_range - reach - cap);
+  FrameResult first_result = result;
+  Registration first = registerFrom(source, prediction, prediction, normalRun(), frame, first_result);
+  Registration best = first;
+  FrameResult best_result = first_result;
+  bool have_best = first.reason == FallbackReason::none;
+  double best_misfit = have_best ? misfit(source, first.pose, cap, scored_range) : 0.0;
+  for (const Hypothesis& offset : offsets) {
+    FrameResult trial = result;
+    Registration outcome = registerFrom(source, offset.start, prediction, normalRun(), frame, trial);
+    if (outcome.reason != FallbackReason::none) continue;
+    const double fit = misfit(source, outcome.pose, cap, scored_range);
+    if (!have_best || fit < best_misfit) {
+      outcome.hypothesis = offset.name;  // its start stays the offset: that was the motion guess
+      best = outcome;
+      best_result = trial;
+      best_misfit = fit;
+      have_best = true;
+    }
+  }
+  result = have_best ? best_result : first_result;  // every start failed: report the standing start's failure
+  return best;
+}
+
+}  // namespace swicp::odometry

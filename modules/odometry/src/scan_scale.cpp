@@ -1,0 +1,61 @@
+#include "swicp/odometry/scan_scale.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace swicp::odometry {
+
+namespace {
+
+constexpr double kMinVoxel = 0.05;      // m; finer costs more than the sensors' own noise buys
+constexpr std::size_t kRangeSamples = 20000;  // a percentile needs no more
+
+/// 90th percentile of the ranges inside [min_range, max_range] (0 when none), from at most
+/// kRangeSamples evenly strided points.
+double rangePercentile90(const Cloud& scan, double min_range, double max_range) {
+  const std::size_t stride = std::max<std::size_t>(1, scan.size() / kRangeSamples);
+  std::vector<double> ranges;
+  ranges.reserve(scan.size() / stride + 1);
+  for (std::size_t i = 0; i < scan.size(); i += stride) {
+    const auto& p = scan[i];
+    const double r = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+    if (std::isfinite(r) && r >= min_range && r <= max_range) ranges.push_back(r);
+  }
+  if (ranges.empty()) return 0.0;
+  const auto nth = ranges.begin() + static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(ranges.size() - 1));
+  std::nth_element(ranges.begin(), nth, ranges.end());
+  return *nth;
+}
+
+std::size_t registrationPoints(const Cloud& scan, const OdometrySettings& o, double map_voxel, double registration_voxel) {
+  return voxelDownsample(cropAndDownsample(scan, o.min_range, o.max_range, map_voxel), registration_voxel).size();
+}
+
+}  // namespace
+
+ScanScale chooseScanScale(const Cloud& scan, const OdometrySettings& o) {
+  ScanScale scale;
+  scale.range_p90 = rangePercentile90(scan, o.min_range, o.max_range);
+  const double s = scale.range_p90 > 0.0 ? std::min(1.0, scale.range_p90 / o.auto_reference_range) : 1.0;
+  scale.map_voxel = o.map_voxel_size.value_or(std::max(kMinVoxel, kCarMapVoxel * s));
+  scale.registration_voxel =
+      o.registration_voxel_size.value_or(std::max(scale.map_voxel, kCarRegistrationVoxel * s));
+  scale.initial_threshold = o.initial_threshold.value_or(std::max(0.05, kCarInitialThreshold * s));
+  scale.registration_points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
+  const bool map_auto = !o.map_voxel_size;
+  const bool registration_auto = !o.registration_voxel_size;
+  const auto min_points = static_cast<std::size_t>(o.auto_min_points);
+  while (registration_auto && scale.registration_points < min_points && scale.registration_voxel > kMinVoxel &&
+         scale.registration_points < scan.size()) {
+    const double finer = std::max(kMinVoxel, scale.registration_voxel / std::sqrt(2.0));
+    if (map_auto) scale.map_voxel = std::max(kMinVoxel, std::min(scale.map_voxel, finer * kCarMapVoxel / kCarRegistrationVoxel));
+    scale.registration_voxel = std::max(finer, scale.map_voxel);
+    const std::size_t points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
+    if (points <= scale.registration_points && scale.registration_voxel <= scale.map_voxel) break;  // no gain left
+    scale.registration_points = points;
+  }
+  return scale;
+}
+
+}  // namespace swicp::odometry

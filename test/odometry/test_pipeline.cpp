@@ -196,17 +196,20 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
   }
 }
 
+/// The drive, 4 m further along from frame 8 on.
+Eigen::Isometry3d jumpedDrivePose(std::size_t i) {
+  Eigen::Isometry3d p = drivePose(i);
+  if (i >= 8) p.translation().x() += 4.0;
+  return p;
+}
+
 // From frame 8 on the sensor is 4 m further along than constant velocity predicts (a dropped stretch
 // of data, a keyframe gap). The scan still overlaps the map and registers well, so it must be followed,
 // not rejected for its size (a hand-held turn or a sparse keyframe stream looks just like this).
 TEST(OdometryPipeline, SuddenJumpThatTheScanSupportsIsFollowed) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const auto scene = swicp::test::street();
-  const auto truth = [](std::size_t i) {
-    Eigen::Isometry3d p = drivePose(i);
-    if (i >= 8) p.translation().x() += 4.0;
-    return p;
-  };
+  const auto truth = jumpedDrivePose;
   const DriveResult run = drive(pipeline, 12, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
   for (std::size_t i = 8; i < 12; ++i) {
     EXPECT_FALSE(run.frames[i].fallback) << "frame " << i << " " << swicp::odometry::fallbackReasonName(run.frames[i].reason);
@@ -220,11 +223,7 @@ TEST(OdometryPipeline, ExplicitCorrectionBoundRejectsTheJump) {
   config.odometry.max_correction_translation = 1.5;
   OdometryPipeline pipeline(config, std::nullopt);
   const auto scene = swicp::test::street();
-  const auto truth = [](std::size_t i) {
-    Eigen::Isometry3d p = drivePose(i);
-    if (i >= 8) p.translation().x() += 4.0;
-    return p;
-  };
+  const auto truth = jumpedDrivePose;
   const DriveResult run = drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
   EXPECT_TRUE(run.frames[8].fallback);
   EXPECT_EQ(run.frames[8].reason, FallbackReason::implausible_update);

@@ -187,9 +187,10 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
   const auto& jump = run.frames[8];
   EXPECT_TRUE(jump.fallback);
   EXPECT_TRUE(jump.reason == FallbackReason::implausible_update || jump.reason == FallbackReason::low_inlier_ratio ||
-              jump.reason == FallbackReason::too_few_correspondences)
+              jump.reason == FallbackReason::too_few_correspondences ||
+              jump.reason == FallbackReason::unlike_recent_frames)
       << swicp::odometry::fallbackReasonName(jump.reason);
-  EXPECT_LT(translationError(jump.pose, drivePose(8)), 0.1) << swicp::odometry::fallbackReasonName(jump.reason) << " prev err " << translationError(run.frames[7].pose, drivePose(7));  // the prediction
+  EXPECT_LT(translationError(jump.pose, drivePose(8)), 0.1);  // the prediction
   for (std::size_t i = 9; i < 14; ++i) {
     EXPECT_FALSE(run.frames[i].fallback) << "frame " << i;
     EXPECT_LT(translationError(run.frames[i].pose, drivePose(i)), 0.05) << "frame " << i;

@@ -17,6 +17,7 @@ std::string_view fallbackReasonName(FallbackReason reason) {
     case FallbackReason::not_converged: return "not_converged";
     case FallbackReason::degenerate: return "degenerate";
     case FallbackReason::implausible_update: return "implausible_update";
+    case FallbackReason::unlike_recent_frames: return "unlike_recent_frames";
     case FallbackReason::non_finite: return "non_finite";
     case FallbackReason::weight_error: return "weight_error";
     case FallbackReason::registration_error: return "registration_error";

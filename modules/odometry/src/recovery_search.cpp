@@ -35,8 +35,13 @@ constexpr int kCoarseIterations = 10;
 constexpr std::size_t kRefined = 2;         // coarse results refined at full resolution
 constexpr double kClearlyBetter = 0.98;     // a hypothesis must fit 2 % better to replace the primary
 constexpr double kRecoveryInlierDrop = 0.8;  // inlier ratio below this x its recent average: verify
-constexpr double kRecoveryResidualRise = 2.0;  // rms residual above this x its recent average: verify
-constexpr double kRecoveredResidualLimit = 3.0;  // a recovered result's rms above this x the average: rejected
+// The residual bounds are measured on the real recordings of ../shared/data: a glitch frame on the
+// hand-held Livox (placed 1.4 m sideways in a turn) shows 1.8x its recent rms, a frame bridged from the
+// wrong hypothesis across a 40 m keyframe gap 1.8x; on well-tracked frames the 95th percentile is
+// 1.0-1.26x (real and simulated hand-held, legged and car sequences).
+constexpr double kRecoveryResidualRise = 1.5;  // rms residual above this x its recent average: verify
+constexpr double kRecoveredResidualLimit = 1.5;  // a recovered result's rms above this x the average: rejected
+constexpr double kNoWorseResidual = 1.05;  // a hypothesis replacing a passing primary may not fit its inliers worse
 constexpr double kObservedRadius = 3.0;     // in misfit caps: farther from every map point = unobserved
 constexpr double kMinObserved = 0.1;        // a hypothesis must put this fraction of the scan on the map
 
@@ -186,12 +191,17 @@ OdometryPipeline::Registration OdometryPipeline::searchHypotheses(const Cloud& s
   const bool primary_ran = primary.icp_result.has_value();
   double best_fit = primary_ran ? overlapFit(source, *primary.icp_result, cap).mean : 0.0;
   bool have_best = primary_ran;
+  const bool primary_passed = primary.reason == FallbackReason::none;
   for (std::size_t k = 0; k < std::min(kRefined, coarse.size()); ++k) {
     FrameResult trial = primary_result;
     Registration refined = registerFrom(source, coarse[k].pose, prediction, normalRun(), frame, trial);
     if (refined.reason != FallbackReason::none) continue;
     const double fit = overlapFit(source, refined.pose, cap).mean;
     if (have_best && fit >= kClearlyBetter * best_fit) continue;
+    // The overlap fit favours a start whose scan lands on the densest part of the map, which on a long,
+    // straight road is "standing still". A primary that passed its checks is replaced only by a result
+    // that is better on both counts.
+    if (primary_passed && trial.rms_residual > kNoWorseResidual * primary_result.rms_residual) continue;
     refined.hypothesis = candidates[coarse[k].index].name;
     refined.start = prediction;  // the model error is the prediction's, however the search got there
     best = refined;
@@ -203,7 +213,7 @@ OdometryPipeline::Registration OdometryPipeline::searchHypotheses(const Cloud& s
   // a gap too long to bridge); the prediction is the better guess and the map stays clean.
   if (best.reason == FallbackReason::none && best.hypothesis != "prediction" && rms_average_ > 0.0 &&
       result.rms_residual > kRecoveredResidualLimit * rms_average_) {
-    best.reason = FallbackReason::low_inlier_ratio;
+    best.reason = FallbackReason::unlike_recent_frames;
     best.pose = prediction;
     result.detail = "recovery: best hypothesis (" + best.hypothesis + ") leaves an rms residual far above recent frames";
   }

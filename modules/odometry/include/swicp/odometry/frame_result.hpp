@@ -25,6 +25,7 @@ enum class FallbackReason : std::uint8_t {
   not_converged,            // only with odometry.require_convergence
   degenerate,               // the weighted Hessian leaves a direction unconstrained
   implausible_update,       // result too far from the prediction (jump / wrong place)
+  unlike_recent_frames,     // the recovery search's best result leaves a residual far above recent frames
   non_finite,               // NaN/Inf or non-rigid result
   weight_error,             // the weight pipeline reported an error
   registration_error,       // the registration threw

@@ -254,6 +254,29 @@ TEST(OdometryPipeline, RecoverySearchFindsAnUnpredictedTurn) {
   }
 }
 
+// A head turning back: frame 7 is yawed 40° (the velocity takes the turn on, so frame 8 is predicted at
+// 80°), frame 8 is back at -20°, 100° from the prediction and beyond every rotation about it (the test
+// fails without the turns about the last pose; 60° from it finds it).
+TEST(OdometryPipeline, RecoverySearchFindsATurnThatReverses) {
+  OdometryPipeline pipeline(testConfig(), std::nullopt);
+  const auto scene = swicp::test::street();
+  const auto yaw = [](std::size_t i) { return (i == 7 ? 40.0 : i >= 8 ? -20.0 : 0.0) * std::numbers::pi / 180.0; };
+  const auto truth = [&](std::size_t i) {
+    Eigen::Isometry3d p = drivePose(i);
+    p.rotate(Eigen::AngleAxisd(yaw(i), Eigen::Vector3d::UnitZ()));
+    return p;
+  };
+  const DriveResult run = drive(pipeline, 10, [&](std::size_t i) { return scene.scan(truth(i), 900 + static_cast<std::uint32_t>(i)); });
+  const FrameResult& reversed = run.frames[8];
+  EXPECT_FALSE(reversed.fallback) << swicp::odometry::fallbackReasonName(reversed.reason);
+  EXPECT_TRUE(reversed.recovered);
+  for (std::size_t i = 7; i < 10; ++i) {
+    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+    const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
+    EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
+  }
+}
+
 // Starting at 25 m/s with the velocity unknown, on a highway whose forward direction only a few posts
 // pin: from the standing-still prediction ICP settles on part of the motion, and the map then keeps
 // the error. The startup search also tries forward offsets and keeps the best-overlapping solution.

@@ -142,15 +142,20 @@ std::vector<OdometryPipeline::Hypothesis> OdometryPipeline::hypotheses(const Eig
   }
   const std::array<std::pair<const char*, Eigen::Vector3d>, 3> axes = {
       {{"yaw", Eigen::Vector3d::UnitZ()}, {"pitch", Eigen::Vector3d::UnitY()}, {"roll", Eigen::Vector3d::UnitX()}}};
-  const double step = o.recovery_rotation_step;
-  for (const auto& [name, axis] : axes) {
+  const auto rotated = [&](const std::string& prefix, const Eigen::Isometry3d& about, const char* name,
+                           const Eigen::Vector3d& axis) {
+    const double step = o.recovery_rotation_step;
     for (double angle = step; angle <= o.recovery_max_rotation + 1e-9; angle += step) {
       for (const double sign : {1.0, -1.0}) {
         const double radians = sign * angle * std::numbers::pi / 180.0;
-        out.push_back({std::string(name) + signedNumber(sign * angle), prediction * Eigen::AngleAxisd(radians, axis)});
+        out.push_back({prefix + name + signedNumber(sign * angle), about * Eigen::AngleAxisd(radians, axis)});
       }
     }
-  }
+  };
+  for (const auto& [name, axis] : axes) rotated("", prediction, name, axis);
+  // A head turning back: the prediction carries the last turn on, the truth reverses it, up to twice
+  // the largest rotation away. Turns about the last pose cover it for yaw, the axis such turns take.
+  if (velocity_known_) rotated("zero_motion_", pose_, axes[0].first, axes[0].second);
   return out;
 }
 

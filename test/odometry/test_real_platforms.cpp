@@ -158,9 +158,10 @@ FrameErrors where(const FrameErrors& e, const std::vector<double>& agreement, do
 // Sparse keyframes of a car, 0.1-21 s apart (median 6 m, max 64 m): the velocity must be per second,
 // and no registration may be rejected for being large. From frame 167 on the reference (FAST-LIO2)
 // disagrees with the scans themselves: its heading stays put while the car turns, it puts the car
-// moving sideways, and its relative poses leave 0-36 % of a scan within 0.3 m of the previous one
-// (43-81 % before). So the run stops at 167, and the frames are scored where the reference agrees
-// with the scans (>= 30 %): 155 of 166, the rest are the long gaps of frames 34-35 and 110-116.
+// moving sideways, and its relative poses leave 0-36 % of a scan within 0.3 m of the previous one on
+// 105 of 114 pairs (32-81 % before, but for the long gaps). So the run stops at 167, and the frames are
+// scored where the reference agrees with the scans (>= 30 %): 158 of 166, the other eight are the long
+// gaps of frames 34-35 and 110-116.
 // Issue #9's bounds: median <= 5 cm / 0.15 deg, 95 % within 0.5 m, no frame with a step <= 20 m rejected.
 TEST(RealPlatforms, OusterKeyframesAtIrregularIntervalsWhereTheReferenceAgreesWithTheScans) {
   constexpr std::size_t kEnd = 167;

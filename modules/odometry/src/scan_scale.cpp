@@ -32,6 +32,29 @@ std::size_t registrationPoints(const Cloud& scan, const OdometrySettings& o, dou
   return voxelDownsample(cropAndDownsample(scan, o.min_range, o.max_range, map_voxel), registration_voxel).size();
 }
 
+/// One step finer: the registration voxel by 1/sqrt(2) and, when it is auto, the map voxel with it
+/// (keeping the car ratio of the two); never below kMinVoxel, the registration voxel never below the map's.
+void stepFiner(ScanScale& scale, bool map_auto) {
+  const double finer = std::max(kMinVoxel, scale.registration_voxel / std::sqrt(2.0));
+  if (map_auto) {
+    scale.map_voxel = std::max(kMinVoxel, std::min(scale.map_voxel, finer * kCarMapVoxel / kCarRegistrationVoxel));
+  }
+  scale.registration_voxel = std::max(finer, scale.map_voxel);
+}
+
+/// Finer voxels until the registration subset keeps auto_min_points (or the scan has no more to give).
+void refineUntilEnoughPoints(ScanScale& scale, const Cloud& scan, const OdometrySettings& o) {
+  const auto wanted = static_cast<std::size_t>(o.auto_min_points);
+  while (scale.registration_points < wanted && scale.registration_voxel > kMinVoxel &&
+         scale.registration_points < scan.size()) {
+    stepFiner(scale, !o.map_voxel_size);
+    const std::size_t points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
+    // Pinned at a fixed map voxel, a step that adds no point will not be followed by one that does.
+    if (points <= scale.registration_points && scale.registration_voxel <= scale.map_voxel) break;
+    scale.registration_points = points;
+  }
+}
+
 }  // namespace
 
 ScanScale chooseScanScale(const Cloud& scan, const OdometrySettings& o) {
@@ -43,18 +66,7 @@ ScanScale chooseScanScale(const Cloud& scan, const OdometrySettings& o) {
       o.registration_voxel_size.value_or(std::max(scale.map_voxel, kCarRegistrationVoxel * s));
   scale.initial_threshold = o.initial_threshold.value_or(std::max(0.05, kCarInitialThreshold * s));
   scale.registration_points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
-  const bool map_auto = !o.map_voxel_size;
-  const bool registration_auto = !o.registration_voxel_size;
-  const auto min_points = static_cast<std::size_t>(o.auto_min_points);
-  while (registration_auto && scale.registration_points < min_points && scale.registration_voxel > kMinVoxel &&
-         scale.registration_points < scan.size()) {
-    const double finer = std::max(kMinVoxel, scale.registration_voxel / std::sqrt(2.0));
-    if (map_auto) scale.map_voxel = std::max(kMinVoxel, std::min(scale.map_voxel, finer * kCarMapVoxel / kCarRegistrationVoxel));
-    scale.registration_voxel = std::max(finer, scale.map_voxel);
-    const std::size_t points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
-    if (points <= scale.registration_points && scale.registration_voxel <= scale.map_voxel) break;  // no gain left
-    scale.registration_points = points;
-  }
+  if (!o.registration_voxel_size) refineUntilEnoughPoints(scale, scan, o);
   return scale;
 }
 

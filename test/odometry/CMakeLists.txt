@@ -1,4 +1,4 @@
-set(_tests test_config.cpp test_preprocess.cpp test_motion.cpp test_frames_csv.cpp)
+set(_tests test_config.cpp test_preprocess.cpp test_motion.cpp test_frames_csv.cpp test_scan_scale.cpp)
 get_property(_odometry_full GLOBAL PROPERTY SWICP_ODOMETRY_FULL)
 if(_odometry_full)
   list(APPEND _tests test_pipeline.cpp test_runner.cpp test_real_platforms.cpp)

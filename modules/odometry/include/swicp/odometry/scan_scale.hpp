@@ -8,7 +8,8 @@
 //   then both voxels shrink by √2 steps (to 5 cm at least) until the registration subset keeps
 //   auto_min_points points.
 // A car scan (p90 ≥ 20 m, ≥ 1,400 points left at 1.5 m on every car LiDAR measured) keeps the
-// car-tuned 0.8 / 1.5 / 2 m; a hand-held Livox scan (p90 ≈ 10 m, 4-5k points) gets ~0.2 / 0.3 m.
+// car-tuned 0.8 / 1.5 / 2 m; the hand-held Livox keyframes of ../shared/data (p90 27 m, but only 4-5k
+// points) shrink to 0.2 / 0.375 m.
 #include <cstddef>
 
 #include "swicp/odometry/config.hpp"

@@ -115,8 +115,8 @@ TEST(OdometryConfig, EveryKeyIsDocumentedInConfigMd) {
   ASSERT_NE(section_start, std::string::npos);
   const std::string section = doc.substr(section_start);
   for (const auto& key : configKeys()) {
-    const std::string row = "| `" + key.name() + "` | `" + key.default_value + "` | " + key.range + " |";
-    EXPECT_NE(section.find(row), std::string::npos) << "docs/config.md lacks or misstates: " << row;
+    EXPECT_NE(section.find(key.markdownRow()), std::string::npos)
+        << "docs/config.md lacks or misstates (swicp_odometry --config-markdown): " << key.markdownRow();
   }
 }
 

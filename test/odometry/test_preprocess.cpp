@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "swicp/odometry/preprocess.hpp"
 
@@ -110,3 +111,48 @@ TEST(Deskew, NoTimesMeansNoChange) {
 }
 
 }  // namespace
+
+namespace {
+
+// A return seen by a sensor whose beams all fire `bias_deg` higher than the elevation it reports
+// (the scan is written with the nominal, lower elevation): the flat road 1.73 m below becomes a bowl.
+ScanPoint biasedGroundReturn(double azimuth, double ground_range, double bias_deg) {
+  const double true_elevation = std::atan2(-1.73, ground_range);
+  const double written = true_elevation - bias_deg * std::numbers::pi / 180.0;
+  const double range = std::hypot(ground_range, 1.73);
+  ScanPoint p;
+  p.x = static_cast<float>(range * std::cos(written) * std::cos(azimuth));
+  p.y = static_cast<float>(range * std::cos(written) * std::sin(azimuth));
+  p.z = static_cast<float>(range * std::sin(written));
+  p.label = 40;
+  return p;
+}
+
+}  // namespace
+
+TEST(CorrectVerticalAngle, FlattensTheBowlOfACommonElevationBias) {
+  Cloud ground;
+  for (int i = 0; i < 36; ++i) ground.push_back(biasedGroundReturn(i * 10.0 * std::numbers::pi / 180.0, 5.0 + i, 0.205));
+  EXPECT_LT(ground.back().z, -1.73F - 0.1F) << "the bias drops a return at 40 m by ~14 cm";
+  Cloud corrected = ground;
+  swicp::odometry::correctVerticalAngle(corrected, 0.205);
+  for (std::size_t i = 0; i < ground.size(); ++i) {
+    const auto& before = ground[i];
+    const auto& after = corrected[i];
+    EXPECT_NEAR(after.z, -1.73F, 1e-4F) << "return " << i;
+    EXPECT_NEAR(after.getVector3fMap().norm(), before.getVector3fMap().norm(), 1e-4F) << "range kept";
+    EXPECT_NEAR(std::atan2(after.y, after.x), std::atan2(before.y, before.x), 1e-5F) << "azimuth kept";
+    EXPECT_EQ(after.label, before.label);
+  }
+}
+
+TEST(CorrectVerticalAngle, ZeroIsIdentityAndTheVerticalAxisIsLeftAlone) {
+  const Cloud in = cloudOf({{3, 4, 1, 0, 10}, {0, 0, 5, 0, 20}});
+  Cloud zero = in;
+  swicp::odometry::correctVerticalAngle(zero, 0.0);
+  EXPECT_EQ(zero[0].getVector3fMap(), in[0].getVector3fMap());
+  Cloud turned = in;
+  swicp::odometry::correctVerticalAngle(turned, -1.0);
+  EXPECT_EQ(turned[1].getVector3fMap(), in[1].getVector3fMap()) << "no azimuth on the axis: unchanged, never NaN";
+  EXPECT_LT(turned[0].z, in[0].z) << "a negative correction lowers the elevation";
+}

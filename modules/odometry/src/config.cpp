@@ -8,6 +8,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 
 namespace swicp::odometry {
 
@@ -51,6 +52,10 @@ const std::vector<Binding>& bindings() {
       {"odometry", "deskew_reference", 0.0, 1.0,
        "fraction of the sweep at which a frame's pose is defined (0 = first return, 0.5 = mid-sweep)",
        SWICP_FIELD(odometry.deskew_reference)},
+      {"odometry", "vertical_angle_correction", -5.0, 5.0,
+       "degrees added to every return's elevation before registration, undoing a sensor's common elevation "
+       "bias (KITTI's HDL-64E: 0.205, as CT-ICP and IMLS-SLAM apply; 0 = off)",
+       SWICP_FIELD(odometry.vertical_angle_correction)},
       {"odometry", "initial_threshold", 0.05, 50.0,
        "correspondence distance before any model error is known (m); auto: 2 m scaled like the voxels",
        SWICP_FIELD(odometry.initial_threshold)},
@@ -134,10 +139,12 @@ std::string rangeText(const Binding& b) {
   OdometryConfig scratch;
   const Field f = b.field(scratch);
   if (std::holds_alternative<bool*>(f)) return "true|false";
-  const std::string interval = "[" + formatNumber(b.min) + ", " + formatNumber(b.max) + "]";
-  if (!std::holds_alternative<std::optional<double>*>(f)) return interval;
-  std::string text = "auto | ";  // appended, not operator+: GCC 12 warns falsely (-Wrestrict) on the latter
-  text += interval;
+  // Appended, not operator+ on a literal: GCC 12 warns falsely (-Wrestrict) on the latter.
+  std::string text = std::holds_alternative<std::optional<double>*>(f) ? "auto | [" : "[";
+  text += formatNumber(b.min);
+  text += ", ";
+  text += formatNumber(b.max);
+  text += "]";
   return text;
 }
 
@@ -225,6 +232,23 @@ void checkConsistency(const IniDocument& doc, const OdometryConfig& c) {
 const std::vector<std::string>& ownedSections() {
   static const std::vector<std::string> sections = {"odometry", "map", "registration"};
   return sections;
+}
+
+namespace {
+
+std::string tableCell(const std::string& text) {
+  std::string cell;
+  for (const char c : text) {
+    if (c == '|') cell += '\\';
+    cell += c;
+  }
+  return cell;
+}
+
+}  // namespace
+
+std::string ConfigKey::markdownRow() const {
+  return "| `" + name() + "` | `" + default_value + "` | " + tableCell(range) + " | " + tableCell(doc) + " |";
 }
 
 const std::vector<ConfigKey>& configKeys() {

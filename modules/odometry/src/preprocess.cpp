@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "swicp/map/voxel_table.hpp"
 
@@ -84,6 +85,23 @@ Cloud cropAndDownsample(const Cloud& scan, double min_range, double max_range, d
     const double sq = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
     return sq >= min_sq && sq <= max_sq;
   });
+}
+
+void correctVerticalAngle(Cloud& scan, double degrees) {
+  if (degrees == 0.0) return;
+  // A rotation in each point's own vertical plane: (horizontal distance, height) turns by the angle.
+  const double angle = degrees * std::numbers::pi / 180.0;
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  for (auto& p : scan) {
+    const double horizontal = std::hypot(double(p.x), double(p.y));
+    if (!(horizontal > 1e-9)) continue;
+    const double turned = c * horizontal - s * p.z;
+    const double scale = turned / horizontal;
+    p.z = static_cast<float>(s * horizontal + c * p.z);
+    p.x = static_cast<float>(p.x * scale);
+    p.y = static_cast<float>(p.y * scale);
+  }
 }
 
 bool hasPointTimes(const Cloud& scan) {

@@ -25,6 +25,7 @@ struct OdometrySettings {
   bool deskew = true;                    // motion-compensate when the scan has per-point times
   double scan_period = 0.1;              // s; sweep duration, used when the sequence has no times
   double deskew_reference = 0.0;         // fraction of the sweep at which the frame's pose is defined
+  double vertical_angle_correction = 0.0;  // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
   std::optional<double> initial_threshold;  // m; correspondence distance before any model error is known (auto)
   double min_threshold = 0.3;            // m; lower clamp of the adaptive threshold
   double max_threshold = 5.0;            // m; upper clamp of the adaptive threshold
@@ -69,6 +70,9 @@ struct ConfigKey {
   std::string range;          // human readable, e.g. "[0.01, 10]"
   std::string doc;
   [[nodiscard]] std::string name() const { return section + "." + key; }
+  /// Its row of docs/config.md's key table: | `name` | `default` | range | doc |, with every '|' inside a
+  /// cell escaped ("auto | [0.05, 50]", "true|false" would otherwise end the cell).
+  [[nodiscard]] std::string markdownRow() const;
 };
 
 /// Every key of the three sections this module owns, in documentation order.

@@ -22,6 +22,11 @@ Cloud voxelDownsample(const Cloud& scan, double voxel_size);
 /// full-size intermediate cloud (whose allocation and page faults cost more than the crop itself).
 Cloud cropAndDownsample(const Cloud& scan, double min_range, double max_range, double voxel_size);
 
+/// Raises every point's elevation angle by `degrees` about the sensor origin (range and azimuth kept):
+/// the re-tilt that undoes a spinning LiDAR's common elevation bias, which bends a flat road into a
+/// shallow bowl. Points on the vertical axis are left as they are (their azimuth is undefined).
+void correctVerticalAngle(Cloud& scan, double degrees);
+
 /// True when the points carry distinct per-point times (a deskew makes sense).
 bool hasPointTimes(const Cloud& scan);
 

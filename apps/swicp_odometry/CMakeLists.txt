@@ -1,10 +1,7 @@
 # Target swicp_odometry_cli because "swicp_odometry" is the odometry library's target; the binary is swicp_odometry.
-get_property(_odometry_full GLOBAL PROPERTY SWICP_ODOMETRY_FULL)
-if(_odometry_full)
-  add_executable(swicp_odometry_cli main.cpp)
-  swicp_target_options(swicp_odometry_cli)
-  target_link_libraries(swicp_odometry_cli PRIVATE swicp::odometry Boost::program_options)
-  set_target_properties(swicp_odometry_cli PROPERTIES OUTPUT_NAME swicp_odometry
-                                                      RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")
-  install(TARGETS swicp_odometry_cli EXPORT swicpTargets)
-endif()
+add_executable(swicp_odometry_cli main.cpp)
+swicp_target_options(swicp_odometry_cli)
+target_link_libraries(swicp_odometry_cli PRIVATE swicp::odometry Boost::program_options)
+set_target_properties(swicp_odometry_cli PROPERTIES OUTPUT_NAME swicp_odometry
+                                                    RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/apps")
+install(TARGETS swicp_odometry_cli EXPORT swicpTargets)

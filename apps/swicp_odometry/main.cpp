@@ -11,6 +11,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 #include "swicp/odometry/config.hpp"
 #include "swicp/odometry/runner.hpp"
 #include "swicp/weighting/weight_pipeline.hpp"
@@ -33,13 +34,13 @@ po::options_description mainOptions() {
       ("output", po::value<std::string>(), "output folder (created; existing outputs are overwritten)")
       ("start", po::value<std::size_t>()->default_value(0), "first frame (index into the folder)")
       ("end", po::value<std::size_t>(), "stop before this frame (default: all)")
-      ("threads", po::value<unsigned>()->default_value(1), "correspondence-search threads (results do not depend on it)")
+      ("threads", po::value<unsigned>()->default_value(1), "correspondence-search threads, 0 = every hardware thread (results do not depend on it)")
       ("quiet", "no progress line and no metrics table; errors only")
       ("save-map", "write the final local map to OUTPUT/map.pcd")
       ("plugin-dir", po::value<std::vector<std::string>>()->composing(), "extra weight-plugin folder (repeatable)")
       ("verbose", "print which plugin files were loaded")
       ("set", po::value<std::vector<std::string>>()->composing(),
-       "override any config key, section.key=value (repeatable), e.g. --set stage.class_weight.vehicle=0.2");
+       "override any config key, section.key=value (repeatable), e.g. --set stage.class_weight.category.vehicle=0.2");
   return options;
 }
 
@@ -106,10 +107,7 @@ void printHelp(const po::options_description& all) {
 
 void printMarkdown() {
   std::cout << "| key | default | range | meaning |\n|---|---|---|---|\n";
-  for (const auto& key : swicp::odometry::configKeys()) {
-    std::cout << "| `" << key.name() << "` | `" << key.default_value << "` | " << key.range << " | " << key.doc
-              << " |\n";
-  }
+  for (const auto& key : swicp::odometry::configKeys()) std::cout << key.markdownRow() << '\n';
 }
 
 }  // namespace

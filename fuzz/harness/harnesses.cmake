@@ -14,11 +14,13 @@ set(SWICP_FUZZ_HARNESSES "")
 
 macro(swicp_offer_harness name library)
   set(_source "${SWICP_FUZZ_HARNESS_DIR}/${name}_harness.cpp")
-  if(TARGET ${library} AND EXISTS "${_source}")
-    list(APPEND SWICP_FUZZ_HARNESSES ${name})
-    set(SWICP_FUZZ_HARNESS_${name}_SOURCE "${_source}")
-    set(SWICP_FUZZ_HARNESS_${name}_LIBS ${library} ${ARGN})
+  # Loud, not skipped: a harness whose library or source is missing would silently stop being tested.
+  if(NOT TARGET ${library} OR NOT EXISTS "${_source}")
+    message(FATAL_ERROR "fuzz harness ${name}: needs target ${library} and ${_source}")
   endif()
+  list(APPEND SWICP_FUZZ_HARNESSES ${name})
+  set(SWICP_FUZZ_HARNESS_${name}_SOURCE "${_source}")
+  set(SWICP_FUZZ_HARNESS_${name}_LIBS ${library} ${ARGN})
 endmacro()
 
 swicp_offer_harness(ini swicp_core)

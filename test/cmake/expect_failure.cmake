@@ -1,4 +1,13 @@
 # Runs APP with ARGS (a ;-list) and passes when it exits non-zero with exactly one stderr line containing the text REGEX.
+# With NEEDS=PATH the test needs that file or folder (the shared data): without it the run prints
+# "SKIP: ..." (the test's SKIP_REGULAR_EXPRESSION) unless CI is set, where missing data is a failure.
+if(DEFINED NEEDS AND NOT EXISTS "${NEEDS}")
+  if(DEFINED ENV{CI})
+    message(FATAL_ERROR "CI: ${NEEDS} missing")
+  endif()
+  message("SKIP: no ${NEEDS} (shared data absent)")
+  return()
+endif()
 execute_process(COMMAND ${APP} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0)
   message(FATAL_ERROR "expected a non-zero exit, got 0; stdout: ${out}")

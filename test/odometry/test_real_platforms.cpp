@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -240,9 +241,10 @@ TEST(RealPlatforms, KittiScansForwardStridedAndReversedStayInThePeersBand) {
 
 // The labelled RELLIS-3D frame against itself, seen from 20 random offsets up to 1 m / 30 deg: the
 // pipeline (prediction: standing still) must recover every offset. The answer is exact, so this bounds
-// the registration's own error and the recovery search's reach. Issue #9 asks < 1 cm / 0.1 deg for
-// every offset; measured: median 0.6 cm, 5 of 20 between 1.0 and 1.3 cm, rotation <= 0.03 deg. The
-// test holds the median to 1 cm and every trial to 1.5 cm / 0.1 deg (the gap is in docs/results.md).
+// the registration's own error and the recovery search's reach. Issue #9 asks < 1 cm / 0.1 deg for every
+// offset; measured: median 0.6 cm, 5 of 20 between 1.0 and 1.3 cm, rotation <= 0.03 deg. The test holds
+// the median to 1 cm and every trial to 1.5 cm / 0.1 deg (the gap, and what closes it at what cost, in
+// docs/results.md).
 TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
   REQUIRE_DATA("rellis3d_frame104/sequences/00000");
   const auto sequence = swicp::io::Sequence::open(kData / "rellis3d_frame104/sequences/00000");
@@ -275,6 +277,8 @@ TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
                                                 << angle * 180.0 / std::numbers::pi << " deg, " << result.hypothesis;
     EXPECT_LT(rotationDegrees(error.rotation()), 0.1) << "trial " << trial << ", " << result.hypothesis;
   }
+  std::cout << "RELLIS self-registration: median " << quantile(errors, 0.5) << " m, worst "
+            << *std::max_element(errors.begin(), errors.end()) << " m\n";
   EXPECT_LT(quantile(errors, 0.5), 0.01);
 }
 

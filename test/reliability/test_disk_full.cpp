@@ -19,9 +19,7 @@
 #include "swicp/core/error.hpp"
 #include "swicp/io/poses.hpp"
 #include "swicp/io/scan_io.hpp"
-#ifdef SWICP_RELIABILITY_HAVE_ODOMETRY
 #include "swicp/odometry/frame_result.hpp"
-#endif
 
 namespace {
 
@@ -101,7 +99,6 @@ TEST_F(DevFull, StreamingPoseWritersFailAtTheFirstAppend) {
   });
 }
 
-#ifdef SWICP_RELIABILITY_HAVE_ODOMETRY
 TEST_F(DevFull, FramesCsvFailsNamingTheFile) {
   expectNamesDevFull([] {
     swicp::odometry::FramesCsvWriter writer;
@@ -109,7 +106,6 @@ TEST_F(DevFull, FramesCsvFailsNamingTheFile) {
     writer.append(swicp::odometry::FrameResult{});
   });
 }
-#endif
 
 TEST(UnwritableOutput, MissingParentThatCannotBeCreatedIsNamed) {
   // A folder below a regular file can never be created, even by root (permission bits would not stop root).

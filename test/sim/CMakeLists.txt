@@ -6,7 +6,7 @@ set(sim_tmp "${CMAKE_CURRENT_BINARY_DIR}/app_out")
 function(swicp_sim_expect_failure name regex)
   add_test(NAME test_sim_app.${name}
            COMMAND ${CMAKE_COMMAND} -DAPP=${sim_app} "-DARGS=${ARGN}" "-DREGEX=${regex}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                   -P ${PROJECT_SOURCE_DIR}/test/cmake/expect_failure.cmake)
 endfunction()
 swicp_sim_expect_failure(unknown_scenario "unknown scenario 'downtown'" --scenario downtown --frames 1 --out ${sim_tmp}/a)
 swicp_sim_expect_failure(zero_frames "--frames: must be at least 1" --scenario urban --frames 0 --out ${sim_tmp}/b)

@@ -17,7 +17,7 @@ KITTI_05 = os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "
 def test_plan_expands_sequences_seeds_and_configs(sweep_tool, tmp_path):
     sweep = tmp_path / "sweep"
     result = sweep_tool("plan", sweep, "--sequences", "sim:urban:frames=20", "sim:offroad:frames=30:seed=5",
-                        "--configs", "uniform", "preset_a+stage.class_weight.vehicle=0.2",
+                        "--configs", "uniform", "preset_a+stage.class_weight.category.vehicle=0.2",
                         "--seeds", "21-23", "--set", "odometry.max_iterations=12")
     jobs = read_jobs(sweep)
     # urban: 3 seeds x 2 configs; offroad has its own seed: 1 x 2 configs
@@ -28,7 +28,7 @@ def test_plan_expands_sequences_seeds_and_configs(sweep_tool, tmp_path):
     assert len(set(ids)) == len(ids)
     preset = next(j for j in jobs if j["scenario"] == "offroad" and j["config"].startswith("preset_a"))
     assert preset["config_file"].endswith(os.path.join("rellis3d", "preset_a.ini"))
-    assert preset["overrides"] == ["odometry.max_iterations=12", "stage.class_weight.vehicle=0.2"]
+    assert preset["overrides"] == ["odometry.max_iterations=12", "stage.class_weight.category.vehicle=0.2"]
     urban = next(j for j in jobs if j["scenario"] == "urban" and j["config"] == "uniform")
     assert urban["config_file"].endswith(os.path.join("semantickitti", "uniform.ini"))
 

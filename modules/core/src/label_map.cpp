@@ -1,4 +1,5 @@
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 
 #include <algorithm>
 
@@ -39,35 +40,7 @@ ClassInfo parseClassEntry(const IniEntry& entry, const std::filesystem::path& fi
   return info;
 }
 
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 }  // namespace
-
-std::string closestMatch(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(3, word.size() / 3) + 1;
-  for (const auto& candidate : candidates) {
-    const std::size_t d = editDistance(word, candidate);
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
-  return best;
-}
 
 LabelMap LabelMap::load(const std::filesystem::path& file) {
   const IniDocument doc = IniDocument::load(file);

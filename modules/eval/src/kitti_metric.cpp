@@ -49,13 +49,6 @@ void requireSameCount(const Trajectory& gt, const Trajectory& est) {
 
 }  // namespace
 
-double rotationAngle(const Eigen::Matrix3d& R) {
-  // atan2(sin, cos) instead of acos((trace - 1) / 2): acos is ill-conditioned near 0, where a 1e-7
-  // deviation from orthonormality (7-digit pose files) would read as a 0.02 degree rotation.
-  const Eigen::Vector3d axis_sin(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * axis_sin.norm(), 0.5 * (R.trace() - 1.0));
-}
-
 std::vector<float> trajectoryDistances(const Trajectory& gt) {
   std::vector<float> dist;
   if (gt.empty()) return dist;

@@ -6,6 +6,7 @@
 #include "swicp/core/error.hpp"
 #include "swicp/core/ini.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 #include "swicp/map/voxel_map_config.hpp"
 
 namespace swicp::map {

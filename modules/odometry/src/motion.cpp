@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swicp/core/rotation.hpp"
+
 namespace swicp::odometry {
 
 CorrectionSize correctionSize(const Eigen::Isometry3d& delta) {
-  const double cos_angle = std::clamp((delta.rotation().trace() - 1.0) / 2.0, -1.0, 1.0);
-  return {delta.translation().norm(), std::acos(cos_angle)};
+  return {delta.translation().norm(), rotationAngle(delta.rotation())};
 }
 
 bool isValidPose(const Eigen::Isometry3d& pose) {

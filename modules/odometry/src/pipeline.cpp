@@ -43,7 +43,7 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
       frame_period_(config.odometry.scan_period) {
   const auto& r = config_.registration;
   icp_.setTargetMap(map_);
-  icp_.setNumberOfThreads(threads == 0 ? 1 : threads);
+  icp_.setNumberOfThreads(threads);  // 0 = every hardware thread, as SemanticICP defines it
   icp_.setMaximumIterations(r.max_iterations);
   icp_.setConvergenceTolerances(r.translation_epsilon, r.rotation_epsilon);
   icp_.setDegeneracyThreshold(r.degeneracy_threshold);
@@ -78,12 +78,14 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
   // Without times in the scan there are none in its crop either: skip the full-size cropped copy.
   if (o.deskew && started_ && hasPointTimes(scan)) {
     Cloud cropped = cropRange(scan, o.min_range, o.max_range);
+    correctVerticalAngle(cropped, o.vertical_angle_correction);  // an intrinsic: before the motion moves points
     if (hasPointTimes(cropped)) {
       cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
     }
     subsets.map_points = voxelDownsample(cropped, scale.map_voxel);
   } else {
     subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, scale.map_voxel);
+    correctVerticalAngle(subsets.map_points, o.vertical_angle_correction);  // on the subset only: cheaper
   }
   subsets.source = voxelDownsample(subsets.map_points, scale.registration_voxel);
   return subsets;
@@ -227,9 +229,9 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   outcome.converged = report.converged;
   const double largest = report.eigenvalues.maxCoeff();
   result.eigen_ratio = largest > 0.0 ? std::max(report.eigenvalues.minCoeff(), 0.0) / largest : 0.0;
-  // The solver flags directions it held; the ratio check also catches a system that is merely
-  // ill-conditioned by the configured threshold (e.g. a corridor with slightly noisy normals).
-  result.degenerate = report.degenerate || result.eigen_ratio < config_.registration.degeneracy_threshold;
+  // One decision: the solver holds every direction whose eigenvalue is at most degeneracy_threshold x
+  // the largest (the threshold set in the constructor), and says so.
+  result.degenerate = report.degenerate;
   result.rms_residual = std::isfinite(report.rms_residual) ? report.rms_residual : 0.0;
   if (weights_) result.category_weight_mass = weights_->lastCategoryMass();
 
@@ -246,13 +248,13 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   // Float registration output: re-orthonormalise the rotation before chaining in double.
   registered.linear() = Eigen::Quaterniond(registered.rotation()).normalized().toRotationMatrix();
   outcome.icp_result = registered;
-  outcome.reason = check(registered, prediction, source.size(), result);
+  outcome.reason = check(registered, prediction, source.size(), report.converged, result);
   if (outcome.reason == FallbackReason::none) outcome.pose = registered;
   return outcome;
 }
 
 FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
-                                       std::size_t source_size, const FrameResult& result) const {
+                                       std::size_t source_size, bool converged, const FrameResult& result) const {
   const auto& o = config_.odometry;
   if (result.correspondences < static_cast<std::size_t>(o.min_correspondences)) {
     return FallbackReason::too_few_correspondences;
@@ -262,7 +264,7 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
       inlier_ratio < o.min_relative_inlier_ratio * expectedInlierRatio(prediction)) {
     return FallbackReason::low_inlier_ratio;
   }
-  if (o.require_convergence && !icp_.hasConverged()) return FallbackReason::not_converged;
+  if (o.require_convergence && !converged) return FallbackReason::not_converged;
   // Optional car-like bounds (0 = off, the default). Before the first accepted registration the
   // velocity is unknown (the prediction is "standing still"), so they never apply then.
   const CorrectionSize correction = correctionSize(prediction.inverse() * registered);

@@ -121,9 +121,6 @@ Eigen::Isometry3d stepTransform(const Vector6d& x, const Eigen::Vector3d& c, dou
 
 }  // namespace
 
-double rotationAngle(const Eigen::Matrix3d& rotation) {
-  return Eigen::AngleAxisd(rotation).angle();
-}
 
 PointToPlaneSolution solvePointToPlane(const PointToPlaneTerms& input, const PointToPlaneSolverOptions& options) {
   PointToPlaneSolution out;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "swicp/core/rotation.hpp"
 #include "swicp/map/voxel_map.hpp"
 #include "swicp/registration/target_normals.hpp"
 
@@ -278,7 +279,7 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
   this->transformation_ = solution.increment.matrix().template cast<float>();
   this->nr_iterations_ = iteration + 1;
   const double step_sq = solution.increment.translation().squaredNorm();
-  const double step_cos = std::cos(registration::rotationAngle(solution.increment.linear()));
+  const double step_cos = std::cos(swicp::rotationAngle(solution.increment.linear()));
   this->converged_ = step_sq <= this->transformation_epsilon_ && step_cos >= this->transformation_rotation_epsilon_;
   return true;
 }

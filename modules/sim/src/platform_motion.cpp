@@ -8,6 +8,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 #include "swicp/sim/platform.hpp"
 
 namespace swicp::sim {

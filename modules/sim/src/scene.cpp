@@ -6,6 +6,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 
 namespace swicp::sim {
 

@@ -2,6 +2,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
+#include "swicp/core/spelling.hpp"
 
 namespace swicp::sim {
 

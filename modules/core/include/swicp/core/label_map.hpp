@@ -57,7 +57,4 @@ class LabelMap {
   std::unordered_map<std::uint32_t, std::size_t> by_id_;
 };
 
-/// The closest candidate by edit distance, or "" when nothing is reasonably close.
-std::string closestMatch(std::string_view word, const std::vector<std::string>& candidates);
-
 }  // namespace swicp

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "swicp/core/rotation.hpp"
 #include "swicp/io/poses.hpp"
 
 namespace swicp::eval {
@@ -55,9 +56,8 @@ KittiMetric summarizeKitti(std::vector<KittiSegment> segments);
 /// kittiSegments + summarizeKitti for one sequence.
 KittiMetric evaluateKitti(const Trajectory& gt, const Trajectory& est);
 
-/// Rotation angle (rad) in [0, π] of a rotation matrix, computed as atan2(‖vee(R − Rᵀ)‖/2, (trace − 1)/2),
-/// which equals acos((trace − 1)/2) for exact rotations but stays accurate for small angles. (The KITTI
-/// metric itself uses the devkit's float acos formula, see kittiSegments.)
-double rotationAngle(const Eigen::Matrix3d& R);
+/// swicp/core/rotation.hpp's angle, here for the evaluation's users. (The KITTI metric itself uses the
+/// devkit's float acos formula, see kittiSegments.)
+using swicp::rotationAngle;
 
 }  // namespace swicp::eval

@@ -31,8 +31,8 @@ namespace swicp::odometry {
 
 class OdometryPipeline {
  public:
-  /// `weights` may be empty (uniform weights). `threads` = correspondence-search threads (results do
-  /// not depend on it).
+  /// `weights` may be empty (uniform weights). `threads` = correspondence-search threads, 0 = every
+  /// hardware thread (results do not depend on it).
   OdometryPipeline(const OdometryConfig& config, std::optional<WeightPipeline> weights, unsigned threads = 1);
   ~OdometryPipeline();
   OdometryPipeline(const OdometryPipeline&) = delete;
@@ -122,7 +122,7 @@ class OdometryPipeline {
   };
   [[nodiscard]] OverlapFit overlapFit(const Cloud& source, const Eigen::Isometry3d& pose, double cap) const;
   [[nodiscard]] FallbackReason check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
-                                     std::size_t source_size, const FrameResult& result) const;
+                                     std::size_t source_size, bool converged, const FrameResult& result) const;
   void accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction);
   void updateMap(const Cloud& map_points, const Eigen::Isometry3d& pose, std::size_t frame);
   void resetMap();

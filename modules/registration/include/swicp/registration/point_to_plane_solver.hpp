@@ -56,7 +56,4 @@ struct PointToPlaneSolution {
 /// Minimises Σ w_i (n_iᵀ(T p_i − q_i))² over T ∈ SE(3), starting from the identity.
 PointToPlaneSolution solvePointToPlane(const PointToPlaneTerms& terms, const PointToPlaneSolverOptions& options);
 
-/// The cosine-free angle of a rotation, robust near 0 and π.
-double rotationAngle(const Eigen::Matrix3d& rotation);
-
 }  // namespace swicp::registration

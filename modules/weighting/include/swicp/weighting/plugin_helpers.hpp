@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "swicp/core/spelling.hpp"
 #include "swicp/weighting/plugin_api.h"
 
 namespace swicp::plugin {
@@ -82,33 +83,9 @@ inline bool parseNumber(std::string_view text, double& value) {
   return ec == std::errc() && ptr == t.data() + t.size() && std::isfinite(value);
 }
 
-inline std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 /// " (did you mean 'x'?)" or "" when nothing is close.
 inline std::string suggestion(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(3, word.size() / 3) + 1;
-  for (const auto& candidate : candidates) {
-    const std::size_t d = editDistance(word, candidate);
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
+  const std::string best = swicp::closestMatch(word, candidates);
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 

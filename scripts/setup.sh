@@ -21,6 +21,7 @@ SWICP_PACKAGES=(
   "libflann-dev:/usr/include/flann/flann.hpp" "libboost-program-options-dev:/usr/include/boost/program_options.hpp"
   "libgtest-dev:/usr/include/gtest/gtest.h" "libgmock-dev:/usr/include/gmock/gmock.h"
   "libbenchmark-dev:/usr/include/benchmark/benchmark.h" "ccache:/usr/bin/ccache"
+  "clang-format:/usr/bin/clang-format"  # the style check of scripts/test.sh (scripts/check_format.sh)
   # Python bindings (python/) and the experiment tools: Debian's interpreter is the one with numpy.
   "python3-dev:/usr/include/python3.11/Python.h" "pybind11-dev:/usr/include/pybind11/pybind11.h"
   "python3-numpy:/usr/lib/python3/dist-packages/numpy/__init__.py"

@@ -52,6 +52,7 @@ function(swicp_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   swicp_target_options(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/test")  # test/shared_data.hpp
   target_compile_definitions(${name} PRIVATE SWICP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SWICP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                              SWICP_BINARY_DIR="${PROJECT_BINARY_DIR}")

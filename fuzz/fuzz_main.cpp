@@ -10,7 +10,7 @@
 namespace {
 
 const swicp::fuzz::Harness& theHarness() {
-  static const swicp::fuzz::Harness& harness = [] () -> const swicp::fuzz::Harness& {
+  static const swicp::fuzz::Harness& harness = []() -> const swicp::fuzz::Harness& {
     const auto& all = swicp::fuzz::registeredHarnesses();
     if (all.size() != 1) {
       std::fprintf(stderr, "fuzz executable must link exactly one harness, found %zu\n", all.size());

@@ -19,7 +19,7 @@ namespace po = boost::program_options;
 namespace {
 
 struct Arguments {
-  std::vector<std::string> gt;   // one or more sequences, paired with est in order
+  std::vector<std::string> gt;  // one or more sequences, paired with est in order
   std::vector<std::string> est;
   std::vector<std::string> calib;  // none, one for all, or one per sequence
   std::string est_frame = "camera";
@@ -34,18 +34,17 @@ class UsageError : public std::runtime_error {
 
 po::options_description describeOptions() {
   po::options_description options("swicp_eval --gt GT.txt --est EST.txt [options]");
-  options.add_options()
-      ("help,h", "print this help")
-      ("gt", po::value<std::vector<std::string>>()->composing(),
-       "ground-truth KITTI pose file (camera frame, 12 numbers a line); repeat with --est to pool sequences")
-      ("est", po::value<std::vector<std::string>>()->composing(),
-       "estimated KITTI pose file, one pose per ground-truth pose")
-      ("calib", po::value<std::vector<std::string>>()->composing(),
-       "KITTI calib.txt with Tr (needed for --est-frame lidar): once, or once per sequence")
-      ("est-frame", po::value<std::string>()->default_value("camera"),
-       "frame of the estimate: camera (as the ground truth) or lidar (converted with Tr * T * Tr^-1)")
-      ("json", po::value<std::string>(), "also write the results as JSON to this file")
-      ("svg", po::value<std::string>(), "also write a top-view plot (ground truth vs estimate) as SVG (one sequence)");
+  options.add_options()("help,h", "print this help")(
+      "gt", po::value<std::vector<std::string>>()->composing(),
+      "ground-truth KITTI pose file (camera frame, 12 numbers a line); repeat with --est to pool sequences")(
+      "est", po::value<std::vector<std::string>>()->composing(),
+      "estimated KITTI pose file, one pose per ground-truth pose")(
+      "calib", po::value<std::vector<std::string>>()->composing(),
+      "KITTI calib.txt with Tr (needed for --est-frame lidar): once, or once per sequence")(
+      "est-frame", po::value<std::string>()->default_value("camera"),
+      "frame of the estimate: camera (as the ground truth) or lidar (converted with Tr * T * Tr^-1)")(
+      "json", po::value<std::string>(), "also write the results as JSON to this file")(
+      "svg", po::value<std::string>(), "also write a top-view plot (ground truth vs estimate) as SVG (one sequence)");
   return options;
 }
 

@@ -25,22 +25,22 @@ constexpr int kRunError = 1;
 
 po::options_description mainOptions() {
   po::options_description options("Options");
-  options.add_options()
-      ("help,h", "print this help, including every config key with its default")
-      ("config-markdown", "print the [odometry]/[map]/[registration] key table as Markdown (docs/config.md)")
-      ("sequence", po::value<std::string>(), "sequence folder (KITTI, RELLIS-3D or PCD layout)")
-      ("config", po::value<std::string>(),
-       "INI config (default: configs/<ontology>/default.ini: semantickitti for KITTI layout, rellis3d for RELLIS)")
-      ("output", po::value<std::string>(), "output folder (created; existing outputs are overwritten)")
-      ("start", po::value<std::size_t>()->default_value(0), "first frame (index into the folder)")
-      ("end", po::value<std::size_t>(), "stop before this frame (default: all)")
-      ("threads", po::value<unsigned>()->default_value(1), "correspondence-search threads, 0 = every hardware thread (results do not depend on it)")
-      ("quiet", "no progress line and no metrics table; errors only")
-      ("save-map", "write the final local map to OUTPUT/map.pcd")
-      ("plugin-dir", po::value<std::vector<std::string>>()->composing(), "extra weight-plugin folder (repeatable)")
-      ("verbose", "print which plugin files were loaded")
-      ("set", po::value<std::vector<std::string>>()->composing(),
-       "override any config key, section.key=value (repeatable), e.g. --set stage.class_weight.category.vehicle=0.2");
+  options.add_options()("help,h", "print this help, including every config key with its default")(
+      "config-markdown", "print the [odometry]/[map]/[registration] key table as Markdown (docs/config.md)")(
+      "sequence", po::value<std::string>(), "sequence folder (KITTI, RELLIS-3D or PCD layout)")(
+      "config", po::value<std::string>(),
+      "INI config (default: configs/<ontology>/default.ini: semantickitti for KITTI layout, rellis3d for RELLIS)")(
+      "output", po::value<std::string>(), "output folder (created; existing outputs are overwritten)")(
+      "start", po::value<std::size_t>()->default_value(0), "first frame (index into the folder)")(
+      "end", po::value<std::size_t>(), "stop before this frame (default: all)")(
+      "threads", po::value<unsigned>()->default_value(1),
+      "correspondence-search threads, 0 = every hardware thread (results do not depend on it)")(
+      "quiet", "no progress line and no metrics table; errors only")("save-map",
+                                                                     "write the final local map to OUTPUT/map.pcd")(
+      "plugin-dir", po::value<std::vector<std::string>>()->composing(), "extra weight-plugin folder (repeatable)")(
+      "verbose", "print which plugin files were loaded")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override any config key, section.key=value (repeatable), e.g. --set stage.class_weight.category.vehicle=0.2");
   return options;
 }
 
@@ -142,8 +142,7 @@ int main(int argc, char** argv) {
     if (!options.quiet) {
       std::cout << "frames " << summary.frames << ", fallbacks " << summary.fallbacks << ", degenerate "
                 << summary.degenerate << ", runtime median " << summary.median_ms << " ms, p95 " << summary.p95_ms
-                << " ms; config " << summary.config_file.string() << "; outputs in " << options.output.string()
-                << '\n';
+                << " ms; config " << summary.config_file.string() << "; outputs in " << options.output.string() << '\n';
     }
   } catch (const po::error& e) {
     std::cerr << "swicp_odometry: " << e.what() << '\n';

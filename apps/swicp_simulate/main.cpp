@@ -32,14 +32,17 @@ void writeClassStats(const std::string& path, const swicp::sim::SimSummary& summ
   const std::uint64_t voids = summary.points - summary.labelled;
   if (voids > 0) {
     auto it = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.second == 0; });
-    if (it == rows.end()) rows.emplace_back(voids, 0);
-    else it->first += voids;
+    if (it == rows.end())
+      rows.emplace_back(voids, 0);
+    else
+      it->first += voids;
     total += voids;
   }
   std::sort(rows.rbegin(), rows.rend());
   for (const auto& [n, id] : rows) {
     const swicp::ClassInfo* info = labels.byId(id);
-    out << id << ',' << (info != nullptr ? info->name : "?") << ',' << n << ',' << 100.0 * static_cast<double>(n) / static_cast<double>(total) << '\n';
+    out << id << ',' << (info != nullptr ? info->name : "?") << ',' << n << ','
+        << 100.0 * static_cast<double>(n) / static_cast<double>(total) << '\n';
   }
 }
 
@@ -59,26 +62,27 @@ int main(int argc, char** argv) {
   long render_frame = 0;
   std::string class_stats;
   std::string platform = "car";
-  desc.add_options()("help,h", "this help")                                                          //
+  desc.add_options()("help,h", "this help")                                                            //
       ("scenario", po::value(&opt.scenario)->required(), "urban | urban-dynamic | highway | offroad")  //
-      ("frames", po::value(&frames)->required(), "number of scans (at --rate)")                            //
-      ("seed", po::value(&seed)->default_value(1), "random seed (same seed, same bytes)")             //
+      ("frames", po::value(&frames)->required(), "number of scans (at --rate)")                        //
+      ("seed", po::value(&seed)->default_value(1), "random seed (same seed, same bytes)")              //
       ("out", po::value(&out)->required(), "output sequence folder")                                   //
       ("platform", po::value(&platform)->default_value("car"),
        "car | handheld | legged: what carries the sensor (handheld: a person walking 0.8-1.6 m/s with stops and "
        "look-around turns, sensor at 1.2-1.8 m; legged: a robot at 0.5-1.5 m/s, sensor at 0.5-0.7 m)")  //
       ("rate", po::value(&opt.rate)->default_value(10.0),
-       "frames per second, (0, 100]; each frame is one 0.1 s sweep starting at k/rate (2 = every 5th sweep)")  //
-      ("sensor", po::value(&opt.sensor), "hdl64 | os1-64 | vlp32 (default: hdl64, offroad os1-64)")    //
-      ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                     //
+       "frames per second, (0, 100]; each frame is one 0.1 s sweep starting at k/rate (2 = every 5th sweep)")        //
+      ("sensor", po::value(&opt.sensor), "hdl64 | os1-64 | vlp32 (default: hdl64, offroad os1-64)")                  //
+      ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                                   //
       ("confusion", po::value(&confusion), "confusion-model config (default configs/sim/confusion_<ontology>.ini)")  //
-      ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")       //
+      ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")                      //
       ("ideal-sensor", po::bool_switch(&opt.ideal_sensor),
-       "perfectly calibrated sensor without mixed pixels (default: the model's calibration error)")  //
+       "perfectly calibrated sensor without mixed pixels (default: the model's calibration error)")     //
       ("trajectory", po::value(&trajectory), "follow these KITTI camera-frame poses (first --frames)")  //
-      ("render", po::value(&render), "top-down picture of one scan (.png or .svg)")                    //
-      ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows")  //
-      ("class-stats", po::value(&class_stats), "write ground-truth per-class point fractions (CSV: id,name,points,percent)");
+      ("render", po::value(&render), "top-down picture of one scan (.png or .svg)")                     //
+      ("render-frame", po::value(&render_frame)->default_value(0), "which scan --render shows")         //
+      ("class-stats", po::value(&class_stats),
+       "write ground-truth per-class point fractions (CSV: id,name,points,percent)");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -105,11 +109,12 @@ int main(int argc, char** argv) {
     const auto summary = swicp::sim::simulateSequence(opt, out);
     if (!class_stats.empty()) writeClassStats(class_stats, summary, opt.scenario);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: %zu frames, %.1f m, %.0f points/scan, %.1f %% labels wrong, %.1f s (%.1f scans/s)\n",
-                out.c_str(), summary.frames, summary.path_length,
-                static_cast<double>(summary.points) / static_cast<double>(summary.frames),
-                summary.labelled > 0 ? 100.0 * static_cast<double>(summary.mislabelled) / static_cast<double>(summary.labelled) : 0.0,
-                seconds, static_cast<double>(summary.frames) / seconds);
+    std::printf(
+        "%s: %zu frames, %.1f m, %.0f points/scan, %.1f %% labels wrong, %.1f s (%.1f scans/s)\n", out.c_str(),
+        summary.frames, summary.path_length, static_cast<double>(summary.points) / static_cast<double>(summary.frames),
+        summary.labelled > 0 ? 100.0 * static_cast<double>(summary.mislabelled) / static_cast<double>(summary.labelled)
+                             : 0.0,
+        seconds, static_cast<double>(summary.frames) / seconds);
     return 0;
   } catch (const po::error& e) {
     std::cerr << "swicp_simulate: " << e.what() << '\n';

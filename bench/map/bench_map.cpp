@@ -65,9 +65,9 @@ Scan downsample(const Scan& scan, float cell, float max_range) {
 }
 
 struct Data {
-  std::vector<Scan> raw;          // the (real or synthetic) scans
-  std::vector<Scan> map_frames;   // 0.5 m subsets, shifted into the world frame, one per pseudo-frame
-  Queries queries;                // 1.0 m subset of the last pseudo-frame, mispredicted by 0.1 m
+  std::vector<Scan> raw;         // the (real or synthetic) scans
+  std::vector<Scan> map_frames;  // 0.5 m subsets, shifted into the world frame, one per pseudo-frame
+  Queries queries;               // 1.0 m subset of the last pseudo-frame, mispredicted by 0.1 m
   bool real = false;
 };
 
@@ -241,9 +241,9 @@ void setQueryCounters(benchmark::State& state, std::size_t found) {
   describe(state);
   state.counters["queries"] = static_cast<double>(data().queries.size());
   state.counters["found"] = static_cast<double>(found);
-  state.counters["ns_per_query"] = benchmark::Counter(static_cast<double>(data().queries.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  state.counters["ns_per_query"] =
+      benchmark::Counter(static_cast<double>(data().queries.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// max_dist in decimetres as the argument: 10 = 1 m (a converged adaptive threshold), 30 = 3 m (start-up).
@@ -323,7 +323,8 @@ void BM_Query_VoxelHash_2Threads(benchmark::State& state) {
   for (auto _ : state) {
     std::size_t counts[2] = {0, 0};
     auto work = [&](std::size_t t) {
-      for (std::size_t i = t; i < queries.size(); i += 2) counts[t] += map.nearest(queries[i], 1.0F, nullptr) >= 0 ? 1 : 0;
+      for (std::size_t i = t; i < queries.size(); i += 2)
+        counts[t] += map.nearest(queries[i], 1.0F, nullptr) >= 0 ? 1 : 0;
     };
     std::thread other(work, 1);
     work(0);

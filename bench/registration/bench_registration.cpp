@@ -212,7 +212,7 @@ void BM_AlignPclIcpWithNormals(benchmark::State& state) {
   icp.setInputTarget(target);
   icp.setMaxCorrespondenceDistance(kMaxCorrespondence);
   icp.setMaximumIterations(kMaxIterations);
-  icp.setTransformationEpsilon(1e-10);       // PCL: squared translation, as SemanticICP's 1e-5 m
+  icp.setTransformationEpsilon(1e-10);                // PCL: squared translation, as SemanticICP's 1e-5 m
   icp.setTransformationRotationEpsilon(1.0 - 5e-11);  // cos(1e-5 rad)
   pcl::PointCloud<pcl::PointNormal> out;
   for (auto _ : state) {

@@ -25,7 +25,8 @@ void scanRate(benchmark::State& state, const std::string& scenario, const std::s
     benchmark::DoNotOptimize(scan.cloud.points.data());
     frame = (frame + 1) % options.frames;
   }
-  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["scans_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
 }
 
@@ -42,11 +43,25 @@ void sceneBuild(benchmark::State& state, const std::string& scenario, long frame
 
 }  // namespace
 
-BENCHMARK_CAPTURE(scanRate, urban_hdl64, std::string("urban"), std::string("hdl64"), false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(scanRate, urban_hdl64_skew, std::string("urban"), std::string("hdl64"), true)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(scanRate, highway_hdl64, std::string("highway"), std::string("hdl64"), false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(scanRate, urban_vlp32, std::string("urban"), std::string("vlp32"), false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(scanRate, offroad_os1_64, std::string("offroad"), std::string("os1-64"), false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(scanRate, urban_os1_64, std::string("urban"), std::string("os1-64"), false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(sceneBuild, urban_1000_frames, std::string("urban"), 1000L)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(scanRate, urban_hdl64, std::string("urban"), std::string("hdl64"), false)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(scanRate, urban_hdl64_skew, std::string("urban"), std::string("hdl64"), true)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(scanRate, highway_hdl64, std::string("highway"), std::string("hdl64"), false)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(scanRate, urban_vlp32, std::string("urban"), std::string("vlp32"), false)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(scanRate, offroad_os1_64, std::string("offroad"), std::string("os1-64"), false)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(scanRate, urban_os1_64, std::string("urban"), std::string("os1-64"), false)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(sceneBuild, urban_1000_frames, std::string("urban"), 1000L)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK_MAIN();

@@ -78,9 +78,15 @@ struct Scene {
     };
     for (std::size_t i = 0; i < 3 * n; ++i) {
       switch (i % 3) {
-        case 0: add(u(rng), u(rng) / 4, 0.0F, 0, 0, 1, 40); break;
-        case 1: add(u(rng), -8.0F, h(rng), 0, 1, 0, 50); break;
-        default: add(u(rng) / 2 + 15, 8.0F + 0.2F * u(rng) / 30, h(rng), 0.0F, -1.0F, 0.0F, 50); break;
+        case 0:
+          add(u(rng), u(rng) / 4, 0.0F, 0, 0, 1, 40);
+          break;
+        case 1:
+          add(u(rng), -8.0F, h(rng), 0, 1, 0, 50);
+          break;
+        default:
+          add(u(rng) / 2 + 15, 8.0F + 0.2F * u(rng) / 30, h(rng), 0.0F, -1.0F, 0.0F, 50);
+          break;
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -168,7 +174,6 @@ BENCHMARK(BM_OverheadRatio)->Arg(20000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-
 namespace {
 // One stage at a time (plugin defaults), to see where the pipeline's time goes.
 void BM_Stage(benchmark::State& state, const std::string& stage_config) {
@@ -185,13 +190,15 @@ void BM_Stage(benchmark::State& state, const std::string& stage_config) {
 }
 BENCHMARK_CAPTURE(BM_Stage, none, std::string("[dataset]\n"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Stage, stability, std::string("[pipeline]\nstages = stability\n"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Stage, huber_fixed, std::string("[pipeline]\nstages = robust_kernel\n"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, huber_fixed, std::string("[pipeline]\nstages = robust_kernel\n"))
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Stage, huber_adaptive,
                   std::string("[pipeline]\nstages = robust_kernel\n[stage.robust_kernel]\nadaptive = true\n"))
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Stage, semantic_compatibility, std::string("[pipeline]\nstages = semantic_compatibility\n"))
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Stage, class_weight, std::string("[pipeline]\nstages = class_weight\n"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage, class_weight, std::string("[pipeline]\nstages = class_weight\n"))
+    ->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 BENCHMARK_MAIN();

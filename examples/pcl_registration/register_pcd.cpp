@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
 
   std::cout << "converged: " << std::boolalpha << icp.hasConverged() << "\n"
             << "fitness: " << icp.getFitnessScore() << "\n"
-            << "transform:\n" << icp.getFinalTransformation() << "\n";
+            << "transform:\n"
+            << icp.getFinalTransformation() << "\n";
   return icp.hasConverged() ? 0 : 1;
 }

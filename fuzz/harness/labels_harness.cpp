@@ -15,9 +15,12 @@ namespace {
 std::size_t expectedCount(std::uint8_t mode, std::size_t file_size) {
   const std::size_t words = file_size / 4;
   switch ((mode >> 2U) & 3U) {
-    case 2: return words == 0 ? 0 : words - 1;
-    case 3: return words + 1;
-    default: return words;
+    case 2:
+      return words == 0 ? 0 : words - 1;
+    case 3:
+      return words + 1;
+    default:
+      return words;
   }
 }
 
@@ -47,7 +50,8 @@ void runLabels(Bytes input) {
     case 1: {
       const auto probabilities = io::readProbabilities(path, expected);
       checkValues(probabilities, file, expected);
-      for (const float p : probabilities) require(std::isfinite(p) && p >= 0.0F && p <= 1.0F, "probability outside [0,1]");
+      for (const float p : probabilities)
+        require(std::isfinite(p) && p >= 0.0F && p <= 1.0F, "probability outside [0,1]");
       io::writeProbabilities(copy, probabilities);
       require(io::readProbabilities(copy, expected) == probabilities, "probability round trip differs");
       break;

@@ -34,8 +34,8 @@ bool namesAPluginFile(const IniDocument& config) {
 // unknown id, instance bits) and awkward geometry (zero and large residuals).
 struct FixedBatch {
   static constexpr std::size_t kCount = 8;
-  std::vector<float> source_xyz, target_xyz, normal, residual, squared_distance, source_probability,
-      target_probability, planarity;
+  std::vector<float> source_xyz, target_xyz, normal, residual, squared_distance, source_probability, target_probability,
+      planarity;
   std::vector<std::uint32_t> source_label{50, 252, 40, 10, 9999, 70 | (3U << 16), 0, 30};
   std::vector<std::uint32_t> target_label{50, 10, 40, 50, 40, 70, 0, 30};
   std::vector<std::uint32_t> observations{1, 3, 10, 0, 2, 100000, 5, 7};

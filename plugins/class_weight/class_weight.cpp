@@ -37,7 +37,8 @@ class ClassWeight {
       by_category[categoryIndex(name)] = number(value);
     }
     std::vector<std::optional<double>> by_class(static_cast<std::size_t>(ontology.maxId()) + 1);
-    for (const auto& [name, value] : p.family("class.")) by_class[ontology.requireClass(name, p.where()).id] = number(value);
+    for (const auto& [name, value] : p.family("class."))
+      by_class[ontology.requireClass(name, p.where()).id] = number(value);
 
     const auto categoryWeight = [&](const std::string& category) {
       return by_category[categoryIndex(category)].value_or(fallback);
@@ -53,7 +54,8 @@ class ClassWeight {
 
   void compute(const swicp_weight_batch& batch, float* weights) const {
     const std::uint32_t* labels = use_map_label_ ? batch.target_label : batch.source_label;
-    for (std::size_t i = 0; i < batch.count; ++i) weights[i] = swicp::plugin::lookup(table_, labels[i], unknown_weight_);
+    for (std::size_t i = 0; i < batch.count; ++i)
+      weights[i] = swicp::plugin::lookup(table_, labels[i], unknown_weight_);
   }
 
  private:

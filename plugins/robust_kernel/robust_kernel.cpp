@@ -32,10 +32,14 @@ float kernelWeight(Kernel kernel, float r, float c) {
   const float a = std::fabs(r);
   const float u2 = (r / c) * (r / c);
   switch (kernel) {
-    case Kernel::huber: return a <= c ? 1.0F : c / a;
-    case Kernel::cauchy: return 1.0F / (1.0F + u2);
-    case Kernel::geman_mcclure: return 1.0F / ((1.0F + u2) * (1.0F + u2));
-    case Kernel::tukey: return a <= c ? (1.0F - u2) * (1.0F - u2) : 0.0F;
+    case Kernel::huber:
+      return a <= c ? 1.0F : c / a;
+    case Kernel::cauchy:
+      return 1.0F / (1.0F + u2);
+    case Kernel::geman_mcclure:
+      return 1.0F / ((1.0F + u2) * (1.0F + u2));
+    case Kernel::tukey:
+      return a <= c ? (1.0F - u2) * (1.0F - u2) : 0.0F;
   }
   return 1.0F;
 }

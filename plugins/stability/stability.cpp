@@ -11,7 +11,8 @@ namespace {
 class Stability {
  public:
   static constexpr std::array<swicp_param_doc, 3> kParams = {{
-      {"min_observations", "3", "integer [1, 100000]", "k: frames a map point must have been observed in to count as stable"},
+      {"min_observations", "3", "integer [1, 100000]",
+       "k: frames a map point must have been observed in to count as stable"},
       {"ramp", "0", "[0, 100000]", "soft ramp width in observations; 0 = hard step at k"},
       {"unstable_weight", "0", "[0, 1]", "weight of a map point observed in fewer than k - ramp frames"},
   }};

@@ -24,7 +24,8 @@ std::string dtypeName(const py::array& a) { return py::str(a.dtype()).cast<std::
 
 py::array asArray(const py::handle& object, const std::string& what) {
   py::array a = py::array::ensure(object);
-  if (!a) throw py::type_error(what + ": expected a numpy array, got " + py::str(py::type::of(object)).cast<std::string>());
+  if (!a)
+    throw py::type_error(what + ": expected a numpy array, got " + py::str(py::type::of(object)).cast<std::string>());
   return a;
 }
 
@@ -80,7 +81,8 @@ void attachTimes(io::Scan& scan, const py::handle& object, const std::string& wh
   const auto t = floatArray<float>(object, what);
   requireShape(t, static_cast<py::ssize_t>(scan.size()), what);
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (!std::isfinite(t.data()[i])) throw py::value_error(what + ": time of point " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(t.data()[i]))
+      throw py::value_error(what + ": time of point " + std::to_string(i) + " is not finite");
     scan[i].time = t.data()[i];
   }
 }

@@ -28,7 +28,8 @@ struct Frame {
 /// A view of one ScanPoint field over the whole scan (stride = sizeof(ScanPoint)).
 template <typename T>
 py::array_t<T> fieldView(const io::Scan& scan, const T* first, const py::capsule& owner) {
-  py::array_t<T> view({static_cast<py::ssize_t>(scan.size())}, {static_cast<py::ssize_t>(sizeof(ScanPoint))}, first, owner);
+  py::array_t<T> view({static_cast<py::ssize_t>(scan.size())}, {static_cast<py::ssize_t>(sizeof(ScanPoint))}, first,
+                      owner);
   view.attr("flags").attr("writeable") = false;
   return view;
 }
@@ -77,7 +78,8 @@ class Dataset {
     // the reader's defaults (label 0, probability 1, time 0) when a file lacks the field.
     const bool pcd = sequence_.layout() == io::Layout::pcd;
     f.labels = pcd || sequence_.hasLabels() ? py::object(fieldView(*scan, &first.label, owner)) : py::none();
-    f.probs = pcd || sequence_.hasProbabilities() ? py::object(fieldView(*scan, &first.probability, owner)) : py::none();
+    f.probs =
+        pcd || sequence_.hasProbabilities() ? py::object(fieldView(*scan, &first.probability, owner)) : py::none();
     f.times = pcd || sequence_.hasPointTimes() ? py::object(fieldView(*scan, &first.time, owner)) : py::none();
     const auto& stamps = sequence_.times();
     f.stamp = stamps.size() == size() ? py::object(py::float_(stamps[index])) : py::none();
@@ -133,10 +135,11 @@ void bindDatasets(py::module_& root) {
       .def("__len__", &Dataset::size)
       .def("__getitem__", &Dataset::frame)
       .def("frame", &Dataset::frame)
-      .def("__iter__", [](py::object self) {
-        const py::module_ builtins = py::module_::import("builtins");
-        return builtins.attr("map")(self.attr("frame"), builtins.attr("range")(py::len(self)));
-      })
+      .def("__iter__",
+           [](py::object self) {
+             const py::module_ builtins = py::module_::import("builtins");
+             return builtins.attr("map")(self.attr("frame"), builtins.attr("range")(py::len(self)));
+           })
       .def_property_readonly("path", [](const Dataset& d) { return d.sequence().directory(); })
       .def_property_readonly("layout", [](const Dataset& d) { return io::layoutName(d.sequence().layout()); })
       .def_property_readonly("ontology", [](const Dataset& d) { return d.sequence().ontology(); })
@@ -145,8 +148,9 @@ void bindDatasets(py::module_& root) {
       .def_property_readonly("has_times", [](const Dataset& d) { return d.sequence().hasPointTimes(); })
       .def_property_readonly("poses", &Dataset::poses, "poses.txt as written (N×4×4), or None")
       .def_property_readonly("lidar_poses", &Dataset::lidarPoses, "poses.txt in the LiDAR frame, or None")
-      .def_property_readonly("calib", [](const Dataset& d) { return optionalPose(d.sequence().calibTr()); },
-                             "calib.txt Tr (LiDAR -> camera, 4×4), or None")
+      .def_property_readonly(
+          "calib", [](const Dataset& d) { return optionalPose(d.sequence().calibTr()); },
+          "calib.txt Tr (LiDAR -> camera, 4×4), or None")
       .def_property_readonly("times", &Dataset::times, "times.txt (s per frame), or None")
       .def(
           "to_gt_frame",

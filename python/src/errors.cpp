@@ -6,8 +6,6 @@
 
 namespace swicp::python {
 
-void bindErrors(py::module_& m) {
-  py::register_exception<swicp::Error>(m, "Error", PyExc_RuntimeError);
-}
+void bindErrors(py::module_& m) { py::register_exception<swicp::Error>(m, "Error", PyExc_RuntimeError); }
 
 }  // namespace swicp::python

@@ -134,8 +134,8 @@ class Odometry {
 
 void bindOdometry(py::module_& m) {
   py::class_<Odometry>(m, "Odometry", "Scan-to-map odometry, one register_frame() call per scan (docs/python.md).")
-      .def(py::init<const std::string&, const py::dict&, unsigned, const std::optional<std::string>&,
-                    const py::object&, const py::object&, std::vector<std::filesystem::path>>(),
+      .def(py::init<const std::string&, const py::dict&, unsigned, const std::optional<std::string>&, const py::object&,
+                    const py::object&, std::vector<std::filesystem::path>>(),
            py::arg("config") = "configs/semantickitti/default.ini", py::arg("overrides") = py::dict(),
            py::arg("threads") = 1U, py::kw_only(), py::arg("ontology") = py::none(),
            py::arg("initial_pose") = py::none(), py::arg("weights") = py::none(),
@@ -144,8 +144,8 @@ void bindOdometry(py::module_& m) {
           "register_frame",
           [](Odometry& self, py::object points, py::object labels, py::object probs, py::object times,
              std::optional<double> stamp, std::optional<std::size_t> frame) {
-            return self.registerFrame(ScanArrays{std::move(points), std::move(labels), std::move(probs), std::move(times)},
-                                      stamp, frame);
+            return self.registerFrame(
+                ScanArrays{std::move(points), std::move(labels), std::move(probs), std::move(times)}, stamp, frame);
           },
           py::arg("points"), py::arg("labels") = py::none(), py::arg("probs") = py::none(),
           py::arg("times") = py::none(), py::kw_only(), py::arg("stamp") = py::none(), py::arg("frame") = py::none(),

@@ -73,7 +73,8 @@ py::dict reportDict(const SemanticICP<ScanPoint>& icp) {
     for (int j = 0; j < 6; ++j) vectors.mutable_at(i, j) = r.eigenvectors(i, j);
   }
   d["eigenvectors"] = vectors;
-  d["constrained_directions"] = py::cast(std::vector<bool>(r.constrained_directions.begin(), r.constrained_directions.end()));
+  d["constrained_directions"] =
+      py::cast(std::vector<bool>(r.constrained_directions.begin(), r.constrained_directions.end()));
   d["rms_residual"] = r.rms_residual;
   d["lever_arm"] = r.lever_arm;
   d["matched"] = r.matched;
@@ -152,12 +153,19 @@ void bindRegistration(py::module_& m) {
          std::optional<std::string> ontology, double max_correspondence_distance, int max_iterations,
          unsigned min_correspondences, double degeneracy_threshold, double translation_tolerance,
          double rotation_tolerance, int steps_per_iteration, unsigned threads, std::uint64_t frame) {
-        const IcpSettings settings{max_correspondence_distance, max_iterations,      min_correspondences,
-                                   degeneracy_threshold,        translation_tolerance, rotation_tolerance,
-                                   steps_per_iteration,         threads,               frame};
-        return registerClouds(ScanArrays{std::move(source), std::move(source_labels), std::move(source_probs), py::none()},
-                              ScanArrays{std::move(target), std::move(target_labels), std::move(target_probs), py::none()},
-                              target_normals, guess, weights, ontology, settings);
+        const IcpSettings settings{max_correspondence_distance,
+                                   max_iterations,
+                                   min_correspondences,
+                                   degeneracy_threshold,
+                                   translation_tolerance,
+                                   rotation_tolerance,
+                                   steps_per_iteration,
+                                   threads,
+                                   frame};
+        return registerClouds(
+            ScanArrays{std::move(source), std::move(source_labels), std::move(source_probs), py::none()},
+            ScanArrays{std::move(target), std::move(target_labels), std::move(target_probs), py::none()},
+            target_normals, guess, weights, ontology, settings);
       },
       py::arg("source"), py::arg("target"), py::arg("guess") = py::none(), py::arg("weights") = py::none(),
       py::kw_only(), py::arg("source_labels") = py::none(), py::arg("source_probs") = py::none(),
@@ -165,8 +173,8 @@ void bindRegistration(py::module_& m) {
       py::arg("target_normals") = py::none(), py::arg("ontology") = py::none(),
       py::arg("max_correspondence_distance") = 1.0, py::arg("max_iterations") = 30,
       py::arg("min_correspondences") = 20U, py::arg("degeneracy_threshold") = 1e-3,
-      py::arg("translation_tolerance") = 1e-5, py::arg("rotation_tolerance") = 1e-5,
-      py::arg("steps_per_iteration") = 1, py::arg("threads") = 1U, py::arg("frame") = 0U,
+      py::arg("translation_tolerance") = 1e-5, py::arg("rotation_tolerance") = 1e-5, py::arg("steps_per_iteration") = 1,
+      py::arg("threads") = 1U, py::arg("frame") = 0U,
       "Aligns source (sensor frame) to target; returns (4×4 transform, report dict). weights: None (uniform), "
       "a config file (its [pipeline]) or a callable(batch dict) -> N weights.");
 }

@@ -55,8 +55,8 @@ void bindSim(py::module_& m) {
         options.confusion = confusion;
         return simulate(out, options);
       },
-      py::arg("out"), py::arg("scenario"), py::arg("frames"), py::arg("seed"), py::arg("sensor"),
-      py::arg("labels"), py::arg("skew"), py::arg("ideal_sensor"), py::arg("trajectory"), py::arg("confusion"));
+      py::arg("out"), py::arg("scenario"), py::arg("frames"), py::arg("seed"), py::arg("sensor"), py::arg("labels"),
+      py::arg("skew"), py::arg("ideal_sensor"), py::arg("trajectory"), py::arg("confusion"));
 }
 
 }  // namespace swicp::python

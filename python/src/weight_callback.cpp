@@ -74,7 +74,7 @@ SemanticICP<ScanPoint>::WeightFunction PythonWeightFunction::function() {
 
 bool PythonWeightFunction::compute(const swicp_weight_batch& batch, float* weights, std::string& error) {
   py::gil_scoped_acquire gil;  // the registration runs with the GIL released
-  if (pending_) {  // a later ICP attempt of the same frame: fail it the same way, call Python no more
+  if (pending_) {              // a later ICP attempt of the same frame: fail it the same way, call Python no more
     error = "Python weight function raised an exception";
     return false;
   }

@@ -1,5 +1,5 @@
 """Shared fixtures: paths to the command-line tools built from the same tree, small simulated sequences,
-and the shared real-data folder (tests using it skip when it is absent)."""
+and the shared real-data folder (tests using it skip when it is absent, and fail in CI)."""
 import os
 import pathlib
 import subprocess
@@ -27,8 +27,12 @@ def run_app(name, *args, check=True):
 
 
 def shared(relative):
+    """A path in ../shared/data: skipped where the folder is absent, a failure in CI (CI set), where it
+    is always present, so that no test passes there because its data went missing."""
     path = SHARED_DATA / relative
     if not path.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"CI: {path} missing")
         pytest.skip(f"{path} not available")
     return path
 

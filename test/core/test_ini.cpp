@@ -8,8 +8,8 @@ namespace {
 using swicp::IniDocument;
 
 TEST(Ini, ParsesSectionsKeysAndRemembersLines) {
-  const auto doc = IniDocument::parse("top = 1\n# comment\n[odometry]\n voxel_size = 0.5 \n; other\n[stage.a]\nplugin = x\n",
-                                      "mem.ini");
+  const auto doc = IniDocument::parse(
+      "top = 1\n# comment\n[odometry]\n voxel_size = 0.5 \n; other\n[stage.a]\nplugin = x\n", "mem.ini");
   EXPECT_EQ(doc.get("", "top"), "1");
   EXPECT_DOUBLE_EQ(doc.getDouble("odometry", "voxel_size", 0.0), 0.5);
   ASSERT_NE(doc.section("stage.a"), nullptr);

@@ -8,6 +8,7 @@
 #include "swicp/eval/kitti_metric.hpp"
 #include "swicp/io/poses.hpp"
 #include "trajectories.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -138,7 +139,7 @@ TEST(KittiMetric, PoseCountMismatchThrows) {
 
 TEST(KittiMetric, RealSequence00AgainstItselfHas3283Segments) {
   const std::filesystem::path file = std::filesystem::path(SWICP_SHARED_DATA_DIR) / "kitti_gt_poses/00.txt";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "shared data absent";
+  SWICP_REQUIRE_PATH(file);
   const Trajectory gt = swicp::io::readKittiPoses(file);
   const auto metric = swicp::eval::evaluateKitti(gt, gt);
   EXPECT_EQ(metric.segment_count, 3283U);

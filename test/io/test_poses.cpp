@@ -68,7 +68,8 @@ TEST_F(Poses, NonRigidRotationIsRejected) {
   EXPECT_THAT(errorOf([&] { (void)swicp::io::readKittiPoses(path("scaled.txt")); }),
               HasSubstr(":2: rotation part is not orthonormal"));
   writeText(path("mirror.txt"), "-1 0 0 0 0 1 0 0 0 0 1 0\n");
-  EXPECT_THAT(errorOf([&] { (void)swicp::io::readKittiPoses(path("mirror.txt")); }), HasSubstr(":1: rotation part has det"));
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readKittiPoses(path("mirror.txt")); }),
+              HasSubstr(":1: rotation part has det"));
 }
 
 TEST_F(Poses, ImplausiblyLargeTranslationIsRejected) {
@@ -118,7 +119,8 @@ TEST_F(Poses, TumRoundTripAndTimestampCount) {
 TEST_F(Poses, CalibTrParsesAmongProjectionMatrices) {
   writeText(path("calib.txt"),
             "P0: 7.188560000000e+02 0 6.071928000000e+02 0 0 7.188560000000e+02 1.852157000000e+02 0 0 0 1 0\n"
-            "Tr: " + swicp::io::kittiPoseLine(kittiTr()) + "\n");
+            "Tr: " +
+                swicp::io::kittiPoseLine(kittiTr()) + "\n");
   EXPECT_TRUE(swicp::io::readCalibTr(path("calib.txt")).isApprox(kittiTr(), 1e-12));
   swicp::io::writeCalib(path("w/calib.txt"), kittiTr());
   EXPECT_TRUE(swicp::io::readCalibTr(path("w/calib.txt")).isApprox(kittiTr(), 1e-12));
@@ -136,7 +138,8 @@ TEST_F(Poses, TimesMustBeNonDecreasing) {
   swicp::io::writeTimes(path("times.txt"), {0.0, 0.1, 0.2});
   EXPECT_EQ(swicp::io::readTimes(path("times.txt")), (std::vector<double>{0.0, 0.1, 0.2}));
   writeText(path("back.txt"), "0.0\n0.2\n0.1\n");
-  EXPECT_THAT(errorOf([&] { (void)swicp::io::readTimes(path("back.txt")); }), HasSubstr(":3: timestamp goes backwards"));
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readTimes(path("back.txt")); }),
+              HasSubstr(":3: timestamp goes backwards"));
 }
 
 TEST_F(Poses, LidarToCameraMapsForwardMotionToCameraZ) {

@@ -13,6 +13,7 @@
 
 #include "swicp/core/label_map.hpp"
 #include "swicp/io/sequence.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -21,8 +22,7 @@ using swicp::io::Sequence;
 
 const fs::path kData = SWICP_SHARED_DATA_DIR;
 
-#define REQUIRE_DATA(relative)                                                   \
-  if (!fs::exists(kData / (relative))) GTEST_SKIP() << "no " << (kData / (relative)) << " (shared data absent)"
+#define REQUIRE_DATA(relative) SWICP_REQUIRE_SHARED_DATA(relative)
 
 std::vector<char> rawBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -61,9 +61,9 @@ TEST(RealData, KittiCalibTrIsThePublishedSequence00Value) {
   REQUIRE_DATA("kitti_hdl64_6frames/sequences/00/calib.txt");
   const Eigen::Isometry3d Tr = swicp::io::readCalibTr(kData / "kitti_hdl64_6frames/sequences/00/calib.txt");
   Eigen::Matrix<double, 3, 4> expected;
-  expected << 4.276802385584e-04, -9.999672484946e-01, -8.084491683471e-03, -1.198459927713e-02,
-      -7.210626507497e-03, 8.081198471645e-03, -9.999413164504e-01, -5.403984729748e-02, 9.999738645903e-01,
-      4.859485810390e-04, -7.206933692422e-03, -2.921968648686e-01;
+  expected << 4.276802385584e-04, -9.999672484946e-01, -8.084491683471e-03, -1.198459927713e-02, -7.210626507497e-03,
+      8.081198471645e-03, -9.999413164504e-01, -5.403984729748e-02, 9.999738645903e-01, 4.859485810390e-04,
+      -7.206933692422e-03, -2.921968648686e-01;
   EXPECT_TRUE(Tr.matrix().topRows<3>().isApprox(expected, 1e-15));
   const auto seq = Sequence::open(kData / "kitti_hdl64_6frames/sequences/00");
   ASSERT_TRUE(seq.calibTr().has_value());

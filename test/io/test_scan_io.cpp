@@ -21,7 +21,8 @@ Scan makeScan(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const auto f = static_cast<float>(i);
     swicp::ScanPoint p(1.5F * f - 3.0F, -0.25F * f, 0.125F * f + 0.1F, f / static_cast<float>(n),
-                       static_cast<std::uint32_t>((i % 4) << 16 | (40 + i % 3)), 0.5F + 0.5F * f / static_cast<float>(n));
+                       static_cast<std::uint32_t>((i % 4) << 16 | (40 + i % 3)),
+                       0.5F + 0.5F * f / static_cast<float>(n));
     p.time = 0.001F * f;
     scan.push_back(p);
   }
@@ -79,8 +80,8 @@ TEST_F(ScanIo, EmptyAndMissingBinAreRejected) {
 TEST_F(ScanIo, NonFinitePointsAreDroppedAndCounted) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  writeRaw(path("nf.bin"), std::vector<float>{1, 2, 3, 0.5F, nan, 0, 0, 0, 4, 5, 6, 0.25F, 7, -inf, 8, 0,
-                                              9, 10, 11, nan});
+  writeRaw(path("nf.bin"),
+           std::vector<float>{1, 2, 3, 0.5F, nan, 0, 0, 0, 4, 5, 6, 0.25F, 7, -inf, 8, 0, 9, 10, 11, nan});
   swicp::io::ReadStats stats;
   const Scan scan = swicp::io::readKittiBin(path("nf.bin"), &stats);
   EXPECT_EQ(stats.points_in_file, 5U);
@@ -105,8 +106,7 @@ TEST_F(ScanIo, LabelCountMismatchNamesFileAndCounts) {
   EXPECT_THAT(message, HasSubstr(path("x.label").string()));
   EXPECT_THAT(message, HasSubstr("holds 9 labels but the scan has 10 points"));
   writeRaw(path("odd.label"), std::vector<char>(10, 0));
-  EXPECT_THAT(errorOf([&] { (void)swicp::io::readLabels(path("odd.label"), 2); }),
-              HasSubstr("not a multiple of 4"));
+  EXPECT_THAT(errorOf([&] { (void)swicp::io::readLabels(path("odd.label"), 2); }), HasSubstr("not a multiple of 4"));
 }
 
 TEST_F(ScanIo, ProbabilityOutOfRangeNamesByteOffset) {
@@ -129,7 +129,9 @@ TEST_F(ScanIo, WritersRefuseWhatReadersWouldReject) {
   scan[1].y = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THAT(errorOf([&] { swicp::io::writeKittiBin(path("w.bin"), scan); }), HasSubstr("point 1"));
   EXPECT_THAT(errorOf([&] { swicp::io::writeKittiBin(path("w.bin"), Scan{}); }), HasSubstr("empty scan"));
-  EXPECT_THAT(errorOf([&] { swicp::io::writeProbabilities(path("w.bin"), {0.5F, 1.01F}); }),
+  EXPECT_THAT(errorOf([&] {
+                swicp::io::writeProbabilities(path("w.bin"), {0.5F, 1.01F});
+              }),
               HasSubstr("outside [0, 1]"));
 }
 

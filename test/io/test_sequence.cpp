@@ -150,7 +150,8 @@ TEST_F(SequenceFolder, MissingFoldersAndFilesAreNamed) {
   EXPECT_THAT(errorOf([&] { (void)Sequence::open(dir_); }), HasSubstr("no *.bin scans"));
   writeKittiFrames(dir_, {0, 1}, true);
   std::filesystem::remove(path("labels/000001.label"));
-  EXPECT_THAT(errorOf([&] { (void)Sequence::open(dir_); }), HasSubstr(path("labels/000001.label").string() + ": missing"));
+  EXPECT_THAT(errorOf([&] { (void)Sequence::open(dir_); }),
+              HasSubstr(path("labels/000001.label").string() + ": missing"));
 }
 
 TEST_F(SequenceFolder, LabelCountMismatchSurfacesOnRead) {

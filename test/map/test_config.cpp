@@ -38,9 +38,10 @@ TEST(VoxelMapConfig, BadValuesNameTheKey) {
 }
 
 TEST(VoxelMapConfig, ReadsIniSection) {
-  const auto doc = IniDocument::parse("[map]\nvoxel_size = 0.5\nmax_points_per_voxel = 7\nmin_spacing = 0.05\n"
-                                      "reobservation_radius = 0.25\n",
-                                      "test.ini");
+  const auto doc = IniDocument::parse(
+      "[map]\nvoxel_size = 0.5\nmax_points_per_voxel = 7\nmin_spacing = 0.05\n"
+      "reobservation_radius = 0.25\n",
+      "test.ini");
   const VoxelMapConfig c = VoxelMapConfig::fromIni(doc);
   EXPECT_DOUBLE_EQ(c.voxel_size, 0.5);
   EXPECT_EQ(c.max_points_per_voxel, 7U);

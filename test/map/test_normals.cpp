@@ -130,7 +130,7 @@ Scan structuredScene(std::uint32_t seed, float shift) {
   for (int i = 0; i < 1500; ++i) {
     const float x = u(rng) + shift;
     const float y = u(rng);
-    scan.push_back(ScanPoint(x, y, -1.5F));             // ground
+    scan.push_back(ScanPoint(x, y, -1.5F));              // ground
     scan.push_back(ScanPoint(x, 6.0F, 0.25F * u(rng)));  // wall
     const Eigen::Vector3f d = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized() * 2.0F;
     scan.push_back(ScanPoint(d.x() + 3.0F, d.y(), d.z()));  // sphere
@@ -217,8 +217,8 @@ TEST(VoxelMapNormals, PointWithoutNormalIsRetriedOnEveryChange) {
   // Points on a small planar disc, added one per frame: the first has no normal until it has
   // min_normal_neighbours = 5 neighbours (itself included), and must get one exactly then.
   const Eigen::Vector3f first(0.5F, 0.5F, 0.5F);
-  const Eigen::Vector3f ring[] = {{0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F}, {-0.3F, 0.0F, 0.0F},
-                                  {0.0F, -0.3F, 0.0F}, {0.25F, 0.25F, 0.0F}};
+  const Eigen::Vector3f ring[] = {
+      {0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F}, {-0.3F, 0.0F, 0.0F}, {0.0F, -0.3F, 0.0F}, {0.25F, 0.25F, 0.0F}};
   map.insert(test::single(first.x(), first.y(), first.z()), 0);
   ASSERT_EQ(map.points()[0].planarity, 0.0F);
   for (std::size_t n = 0; n < 5; ++n) {
@@ -269,8 +269,8 @@ TEST(VoxelMapNormals, ThrottledNormalsStayCloseToExactOnes) {
   }
   ASSERT_GT(degrees.size(), exact.size() / 2);
   std::sort(degrees.begin(), degrees.end());
-  EXPECT_EQ(degrees[degrees.size() / 2], 0.0);                 // measured: 0
-  EXPECT_LT(degrees[degrees.size() * 9 / 10], 3.0);            // measured: 1.7
+  EXPECT_EQ(degrees[degrees.size() / 2], 0.0);       // measured: 0
+  EXPECT_LT(degrees[degrees.size() * 9 / 10], 3.0);  // measured: 1.7
   double sum = 0.0;
   for (const double d : degrees) sum += d;
   EXPECT_LT(sum / static_cast<double>(degrees.size()), 2.5);  // measured: 1.2

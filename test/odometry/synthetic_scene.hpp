@@ -48,8 +48,8 @@ class SyntheticScene {
         const Eigen::Vector3d world = patch.corner + unit(rng) * patch.edge_a + unit(rng) * patch.edge_b;
         if ((world - pose.translation()).norm() > range) continue;
         const Eigen::Vector3d p = inverse * world;
-        cloud.push_back(ScanPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-                                  0.0F, patch.label, 0.9F));
+        cloud.push_back(ScanPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), 0.0F,
+                                  patch.label, 0.9F));
       }
     }
     cloud.width = static_cast<std::uint32_t>(cloud.size());
@@ -73,9 +73,9 @@ inline SyntheticScene street() {
     s.add({x, 9.0, 0}, {0, 3, 0}, {0, 0, 8.0}, 50);
     s.add({x, right, 0}, {10, 0, 0}, {0, 0, 6.0 + (k % 5)}, 50);
     s.add({x, -9.0, 0}, {0, -3, 0}, {0, 0, 6.0}, 50);
-    s.addBox(x + 2.0, 5.0 - (k % 2), 0.4, 0.4, 4.0, 80);            // poles
+    s.addBox(x + 2.0, 5.0 - (k % 2), 0.4, 0.4, 4.0, 80);              // poles
     s.addBox(x + 6.0, (k % 2 == 0) ? 4.0 : -6.0, 2.5, 2.5, 2.5, 52);  // kiosks
-    if (k % 2 == 1) s.addBox(x + 1.0, -6.5, 4.0, 1.8, 1.5, 10);      // parked cars
+    if (k % 2 == 1) s.addBox(x + 1.0, -6.5, 4.0, 1.8, 1.5, 10);       // parked cars
   }
   return s;
 }

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,9 @@ std::vector<std::string> linesOf(const std::filesystem::path& file) {
 }
 
 TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
-  const auto file = std::filesystem::temp_directory_path() / "swicp_test_frames.csv";
+  // Unique per process: two builds' suites may run at once on one machine.
+  const auto file =
+      std::filesystem::temp_directory_path() / ("swicp_test_frames_" + std::to_string(::getpid()) + ".csv");
   swicp::odometry::FramesCsvWriter writer;
   writer.open(file);
   swicp::odometry::FrameResult r;

@@ -28,7 +28,8 @@ TEST(ConstantVelocity, RepeatsTheLastMotion) {
 // Keyframes and dropped frames: the motion is per second, not per frame.
 TEST(ConstantVelocity, RescalesToTheNextIntervalAndBoundsTheExtrapolation) {
   ConstantVelocityModel model;
-  model.update(Eigen::Isometry3d::Identity(), pose(1.0, 0.0) * Eigen::Isometry3d(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())), 0.5);
+  model.update(Eigen::Isometry3d::Identity(),
+               pose(1.0, 0.0) * Eigen::Isometry3d(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ())), 0.5);
   const Eigen::Isometry3d twice = model.predictedMotion(1.0);
   EXPECT_NEAR(twice.translation().x(), 2.0, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(twice.rotation()).angle(), 0.2, 1e-12);

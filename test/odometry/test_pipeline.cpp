@@ -45,14 +45,16 @@ DriveResult drive(OdometryPipeline& pipeline, std::size_t count, ScanOf scan_of)
 
 DriveResult driveStreet(OdometryPipeline& pipeline, std::size_t count) {
   const auto scene = swicp::test::street();
-  return drive(pipeline, count, [&](std::size_t i) { return scene.scan(drivePose(i), 100 + static_cast<std::uint32_t>(i)); });
+  return drive(pipeline, count,
+               [&](std::size_t i) { return scene.scan(drivePose(i), 100 + static_cast<std::uint32_t>(i)); });
 }
 
 TEST(OdometryPipeline, TracksAStreetWithinCentimetres) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const DriveResult run = driveStreet(pipeline, 25);
   for (const auto& frame : run.frames) {
-    EXPECT_FALSE(frame.fallback) << "frame " << frame.frame << " " << swicp::odometry::fallbackReasonName(frame.reason) << " " << frame.detail;
+    EXPECT_FALSE(frame.fallback) << "frame " << frame.frame << " " << swicp::odometry::fallbackReasonName(frame.reason)
+                                 << " " << frame.detail;
     // Points are fresh random samples of the surfaces (6 / m²) thinned to 0.8 m voxels: the
     // per-frame alignment noise is a few mm, and 25 frames of it stay below 5 cm.
     EXPECT_LT(translationError(frame.pose, drivePose(frame.frame)), 0.05) << "frame " << frame.frame;
@@ -105,8 +107,9 @@ TEST(OdometryPipeline, FeaturelessPlaneIsFlaggedDegenerateAndKeepsThePrediction)
     return (i >= 6 && i < 12 ? flat : street).scan(drivePose(i), 50 + static_cast<std::uint32_t>(i));
   });
   for (std::size_t i = 7; i < 12; ++i) {
-    EXPECT_TRUE(run.frames[i].degenerate) << "frame " << i << " " << swicp::odometry::fallbackReasonName(run.frames[i].reason)
-                                          << " " << run.frames[i].detail << " corr " << run.frames[i].correspondences;
+    EXPECT_TRUE(run.frames[i].degenerate)
+        << "frame " << i << " " << swicp::odometry::fallbackReasonName(run.frames[i].reason) << " "
+        << run.frames[i].detail << " corr " << run.frames[i].correspondences;
     EXPECT_TRUE(run.frames[i].pose.matrix().allFinite());
     // x, y and yaw are held at the constant-velocity prediction: the drive's velocity changes slowly,
     // so the error after 5 frames stays below 30 cm.
@@ -145,7 +148,8 @@ TEST(OdometryPipeline, AllWeightsZeroFallsBack) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const auto scene = swicp::test::street();
   pipeline.setInitialPose(drivePose(0));
-  for (std::size_t i = 0; i < 5; ++i) (void)pipeline.process(scene.scan(drivePose(i), static_cast<std::uint32_t>(i)), i);
+  for (std::size_t i = 0; i < 5; ++i)
+    (void)pipeline.process(scene.scan(drivePose(i), static_cast<std::uint32_t>(i)), i);
   pipeline.setWeightFunction([](const swicp_weight_batch& batch, float* weights, std::string&) {
     std::fill(weights, weights + batch.count, 0.0F);
     return true;
@@ -165,7 +169,8 @@ TEST(OdometryPipeline, WeightErrorFallsBack) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const auto scene = swicp::test::street();
   pipeline.setInitialPose(drivePose(0));
-  for (std::size_t i = 0; i < 3; ++i) (void)pipeline.process(scene.scan(drivePose(i), static_cast<std::uint32_t>(i)), i);
+  for (std::size_t i = 0; i < 3; ++i)
+    (void)pipeline.process(scene.scan(drivePose(i), static_cast<std::uint32_t>(i)), i);
   pipeline.setWeightFunction([](const swicp_weight_batch&, float*, std::string& error) {
     error = "plugin exploded";
     return false;
@@ -211,9 +216,11 @@ TEST(OdometryPipeline, SuddenJumpThatTheScanSupportsIsFollowed) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
   const auto scene = swicp::test::street();
   const auto truth = jumpedDrivePose;
-  const DriveResult run = drive(pipeline, 12, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run =
+      drive(pipeline, 12, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
   for (std::size_t i = 8; i < 12; ++i) {
-    EXPECT_FALSE(run.frames[i].fallback) << "frame " << i << " " << swicp::odometry::fallbackReasonName(run.frames[i].reason);
+    EXPECT_FALSE(run.frames[i].fallback) << "frame " << i << " "
+                                         << swicp::odometry::fallbackReasonName(run.frames[i].reason);
     EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
   }
 }
@@ -225,7 +232,8 @@ TEST(OdometryPipeline, ExplicitCorrectionBoundRejectsTheJump) {
   OdometryPipeline pipeline(config, std::nullopt);
   const auto scene = swicp::test::street();
   const auto truth = jumpedDrivePose;
-  const DriveResult run = drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run =
+      drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
   EXPECT_TRUE(run.frames[8].fallback);
   EXPECT_EQ(run.frames[8].reason, FallbackReason::implausible_update);
   EXPECT_TRUE(run.frames[8].pose.matrix().allFinite());
@@ -242,7 +250,8 @@ TEST(OdometryPipeline, RecoverySearchFindsAnUnpredictedTurn) {
     if (i >= 8) p.rotate(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()));
     return p;
   };
-  const DriveResult run = drive(pipeline, 11, [&](std::size_t i) { return scene.scan(truth(i), 700 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run =
+      drive(pipeline, 11, [&](std::size_t i) { return scene.scan(truth(i), 700 + static_cast<std::uint32_t>(i)); });
   const FrameResult& turned = run.frames[8];
   EXPECT_FALSE(turned.fallback) << swicp::odometry::fallbackReasonName(turned.reason);
   EXPECT_TRUE(turned.recovered);
@@ -266,7 +275,8 @@ TEST(OdometryPipeline, RecoverySearchFindsATurnThatReverses) {
     p.rotate(Eigen::AngleAxisd(yaw(i), Eigen::Vector3d::UnitZ()));
     return p;
   };
-  const DriveResult run = drive(pipeline, 10, [&](std::size_t i) { return scene.scan(truth(i), 900 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run =
+      drive(pipeline, 10, [&](std::size_t i) { return scene.scan(truth(i), 900 + static_cast<std::uint32_t>(i)); });
   const FrameResult& reversed = run.frames[8];
   EXPECT_FALSE(reversed.fallback) << swicp::odometry::fallbackReasonName(reversed.reason);
   EXPECT_TRUE(reversed.recovered);

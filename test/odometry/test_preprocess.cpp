@@ -19,7 +19,8 @@ Cloud cloudOf(std::initializer_list<ScanPoint> points) {
 
 TEST(CropRange, KeepsBandAndDropsNonFinite) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const Cloud in = cloudOf({{0.5F, 0, 0, 0, 10}, {3, 4, 0, 0, 40}, {0, 0, 150, 0, 50}, {nan, 1, 1}, {10, 0, 0, 0, 70, 0.3F}});
+  const Cloud in =
+      cloudOf({{0.5F, 0, 0, 0, 10}, {3, 4, 0, 0, 40}, {0, 0, 150, 0, 50}, {nan, 1, 1}, {10, 0, 0, 0, 70, 0.3F}});
   const Cloud out = swicp::odometry::cropRange(in, 1.0, 100.0);
   ASSERT_EQ(out.size(), 2U);
   EXPECT_EQ(out[0].label, 40U);
@@ -31,8 +32,10 @@ TEST(CropRange, KeepsBandAndDropsNonFinite) {
 
 TEST(VoxelDownsample, KeepsFirstPointPerVoxelWithItsLabel) {
   // Two points in voxel (0,0,0), one in (1,0,0), one in (-1,0,0) for voxel 1 m.
-  const Cloud in = cloudOf({{0.2F, 0.2F, 0.2F, 0, 40, 0.9F}, {0.8F, 0.1F, 0.5F, 0, 10, 0.5F},
-                            {1.5F, 0.5F, 0.5F, 0, 50}, {-0.1F, 0.5F, 0.5F, 0, 70}});
+  const Cloud in = cloudOf({{0.2F, 0.2F, 0.2F, 0, 40, 0.9F},
+                            {0.8F, 0.1F, 0.5F, 0, 10, 0.5F},
+                            {1.5F, 0.5F, 0.5F, 0, 50},
+                            {-0.1F, 0.5F, 0.5F, 0, 70}});
   const Cloud out = swicp::odometry::voxelDownsample(in, 1.0);
   ASSERT_EQ(out.size(), 3U);
   EXPECT_EQ(out[0].label, 40U);
@@ -45,8 +48,8 @@ TEST(VoxelDownsample, IsDeterministicAndBoundedByVoxelCount) {
   Cloud in;
   for (int i = 0; i < 10000; ++i) {
     const float a = static_cast<float>(i) * 0.01F;
-    in.push_back(ScanPoint(10.0F * std::cos(a), 10.0F * std::sin(a), 0.001F * static_cast<float>(i % 7),
-                           0, static_cast<std::uint32_t>(i)));
+    in.push_back(ScanPoint(10.0F * std::cos(a), 10.0F * std::sin(a), 0.001F * static_cast<float>(i % 7), 0,
+                           static_cast<std::uint32_t>(i)));
   }
   const Cloud a = swicp::odometry::voxelDownsample(in, 0.5);
   const Cloud b = swicp::odometry::voxelDownsample(in, 0.5);
@@ -132,7 +135,8 @@ ScanPoint biasedGroundReturn(double azimuth, double ground_range, double bias_de
 
 TEST(CorrectVerticalAngle, FlattensTheBowlOfACommonElevationBias) {
   Cloud ground;
-  for (int i = 0; i < 36; ++i) ground.push_back(biasedGroundReturn(i * 10.0 * std::numbers::pi / 180.0, 5.0 + i, 0.205));
+  for (int i = 0; i < 36; ++i)
+    ground.push_back(biasedGroundReturn(i * 10.0 * std::numbers::pi / 180.0, 5.0 + i, 0.205));
   EXPECT_LT(ground.back().z, -1.73F - 0.1F) << "the bias drops a return at 40 m by ~14 cm";
   Cloud corrected = ground;
   swicp::odometry::correctVerticalAngle(corrected, 0.205);

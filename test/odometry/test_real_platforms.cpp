@@ -26,6 +26,7 @@
 #include "swicp/io/sequence.hpp"
 #include "swicp/odometry/pipeline.hpp"
 #include "swicp/odometry/runner.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -33,23 +34,15 @@ namespace fs = std::filesystem;
 
 const fs::path kData = SWICP_SHARED_DATA_DIR;
 
-bool dataRequired() { return std::getenv("CI") != nullptr; }
-
-#define REQUIRE_DATA(relative)                                                                   \
-  if (!fs::exists(kData / (relative))) {                                                         \
-    if (dataRequired()) FAIL() << "CI: " << (kData / (relative)) << " missing";                   \
-    GTEST_SKIP() << "no " << (kData / (relative)) << " (shared data absent)";                      \
-  }
+#define REQUIRE_DATA(relative) SWICP_REQUIRE_SHARED_DATA(relative)
 
 struct FrameErrors {
-  std::vector<double> translation;  // m, per frame pair
-  std::vector<double> rotation;     // deg
+  std::vector<double> translation;     // m, per frame pair
+  std::vector<double> rotation;        // deg
   std::vector<double> reference_step;  // m, the reference's own motion
 };
 
-double rotationDegrees(const Eigen::Matrix3d& r) {
-  return Eigen::AngleAxisd(r).angle() * 180.0 / std::numbers::pi;
-}
+double rotationDegrees(const Eigen::Matrix3d& r) { return Eigen::AngleAxisd(r).angle() * 180.0 / std::numbers::pi; }
 
 FrameErrors frameErrors(const swicp::io::Trajectory& reference, const swicp::io::Trajectory& estimate) {
   FrameErrors e;
@@ -228,13 +221,16 @@ std::vector<double> kittiStepsPerFrame(const std::vector<std::size_t>& order) {
 // and one stride-3 step (2 -> 5) at 0.764 m/frame (docs/results.md).
 TEST(RealPlatforms, KittiScansForwardStridedAndReversedStayInThePeersBand) {
   REQUIRE_DATA("kitti_hdl64_6frames/sequences/00");
-  const std::vector<std::vector<std::size_t>> orders = {
-      {0, 1, 2, 3, 4, 5}, {0, 2, 4}, {1, 3, 5}, {0, 3}, {2, 5}, {5, 4, 3, 2, 1, 0}};
+  const std::vector<std::vector<std::size_t>> orders = {{0, 1, 2, 3, 4, 5}, {0, 2, 4}, {1, 3, 5}, {0, 3}, {2, 5},
+                                                        {5, 4, 3, 2, 1, 0}};
   for (const auto& order : orders) {
     for (const double step : kittiStepsPerFrame(order)) {
-      std::cout << "order from " << order.front() << " stride " << (int(order[1]) - int(order[0])) << ": " << step << " m/frame\n";
-      EXPECT_GE(step, 0.67) << "order starting " << order.front() << " stride " << (order.size() > 1 ? int(order[1]) - int(order[0]) : 0);
-      EXPECT_LE(step, 0.77) << "order starting " << order.front() << " stride " << (order.size() > 1 ? int(order[1]) - int(order[0]) : 0);
+      std::cout << "order from " << order.front() << " stride " << (int(order[1]) - int(order[0])) << ": " << step
+                << " m/frame\n";
+      EXPECT_GE(step, 0.67) << "order starting " << order.front() << " stride "
+                            << (order.size() > 1 ? int(order[1]) - int(order[0]) : 0);
+      EXPECT_LE(step, 0.77) << "order starting " << order.front() << " stride "
+                            << (order.size() > 1 ? int(order[1]) - int(order[0]) : 0);
     }
   }
 }
@@ -259,7 +255,7 @@ TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
   };
   std::vector<double> errors;
   for (int trial = 0; trial < 20; ++trial) {
-    const double distance = 0.5 * (unit(rng) + 1.0);  // [0, 1] m
+    const double distance = 0.5 * (unit(rng) + 1.0);                           // [0, 1] m
     const double angle = 15.0 * (unit(rng) + 1.0) * std::numbers::pi / 180.0;  // [0, 30] deg
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
     offset.translation() = distance * randomDirection();
@@ -274,7 +270,7 @@ TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
     EXPECT_FALSE(result.fallback) << "trial " << trial;
     errors.push_back(error.translation().norm());
     EXPECT_LT(error.translation().norm(), 0.015) << "trial " << trial << ": offset " << distance << " m, "
-                                                << angle * 180.0 / std::numbers::pi << " deg, " << result.hypothesis;
+                                                 << angle * 180.0 / std::numbers::pi << " deg, " << result.hypothesis;
     EXPECT_LT(rotationDegrees(error.rotation()), 0.1) << "trial " << trial << ", " << result.hypothesis;
   }
   std::cout << "RELLIS self-registration: median " << quantile(errors, 0.5) << " m, worst "

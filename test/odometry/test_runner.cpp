@@ -11,6 +11,7 @@
 #include "swicp/io/scan_io.hpp"
 #include "swicp/odometry/runner.hpp"
 #include "synthetic_scene.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -115,7 +116,8 @@ TEST_F(Runner, WritesEveryOutputAndMatchesGroundTruthInTheCameraFrame) {
   const auto summary = runSequence(options);
   EXPECT_EQ(summary.frames, 20U);
   EXPECT_EQ(summary.fallbacks, 0U);
-  for (const char* file : {"poses.txt", "poses_lidar.txt", "poses_tum.txt", "frames.csv", "metrics.json", "trajectory.svg"}) {
+  for (const char* file :
+       {"poses.txt", "poses_lidar.txt", "poses_tum.txt", "frames.csv", "metrics.json", "trajectory.svg"}) {
     EXPECT_TRUE(fs::exists(options.output / file)) << file;
   }
   EXPECT_EQ(lineCount(options.output / "frames.csv"), 21U);
@@ -210,10 +212,10 @@ TEST_F(Runner, PosesAreBitIdenticalAtOneAndTwoThreadsAndAcrossRuns) {
 
 TEST(RunnerRealData, KittiScansMoveLikeOtherIcpImplementations) {
   const fs::path sequence = fs::path(SWICP_SHARED_DATA_DIR) / "kitti_hdl64_6frames" / "sequences" / "00";
-  if (!fs::exists(sequence)) GTEST_SKIP() << "shared data not present";
+  SWICP_REQUIRE_PATH(sequence);
   RunOptions options;
   options.sequence = sequence;
-  options.output = fs::temp_directory_path() / "swicp_odometry_out_kitti6";
+  options.output = fs::temp_directory_path() / ("swicp_odometry_out_kitti6_" + std::to_string(::getpid()));
   options.quiet = true;
   options.config = fs::path(SWICP_SOURCE_DIR) / "configs" / "semantickitti" / "uniform.ini";
   const auto summary = runSequence(options);

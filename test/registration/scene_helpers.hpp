@@ -22,7 +22,8 @@ using ScanCloud = pcl::PointCloud<ScanPoint>;
 inline void addPoint(MapCloud& cloud, const Eigen::Vector3d& p, const Eigen::Vector3d& n, std::uint32_t label) {
   MapPoint m;
   m.x = static_cast<float>(p.x()), m.y = static_cast<float>(p.y()), m.z = static_cast<float>(p.z());
-  m.normal_x = static_cast<float>(n.x()), m.normal_y = static_cast<float>(n.y()), m.normal_z = static_cast<float>(n.z());
+  m.normal_x = static_cast<float>(n.x()), m.normal_y = static_cast<float>(n.y()),
+  m.normal_z = static_cast<float>(n.z());
   m.label = label;
   m.observations = 1;
   m.planarity = 1.0F;
@@ -43,11 +44,11 @@ inline void addBox(MapCloud& cloud, const Eigen::Isometry3d& pose, const Eigen::
   const Eigen::Matrix3d R = pose.linear();
   const Eigen::Vector3d o = pose.translation();
   const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = R.col(2);
-  addRectangle(cloud, o, ey, size.y(), ez, size.z(), step, label);                      // -x face
-  addRectangle(cloud, o + size.x() * ex, ez, size.z(), ey, size.y(), step, label);      // +x face
-  addRectangle(cloud, o, ez, size.z(), ex, size.x(), step, label);                      // -y face
-  addRectangle(cloud, o + size.y() * ey, ex, size.x(), ez, size.z(), step, label);      // +y face
-  addRectangle(cloud, o + size.z() * ez, ex, size.x(), ey, size.y(), step, label);      // top
+  addRectangle(cloud, o, ey, size.y(), ez, size.z(), step, label);                  // -x face
+  addRectangle(cloud, o + size.x() * ex, ez, size.z(), ey, size.y(), step, label);  // +x face
+  addRectangle(cloud, o, ez, size.z(), ex, size.x(), step, label);                  // -y face
+  addRectangle(cloud, o + size.y() * ey, ex, size.x(), ez, size.z(), step, label);  // +y face
+  addRectangle(cloud, o + size.z() * ez, ex, size.x(), ey, size.y(), step, label);  // top
 }
 
 inline Eigen::Isometry3d placed(double yaw_deg, const Eigen::Vector3d& at, double tilt_deg = 0.0) {
@@ -65,7 +66,7 @@ inline MapCloud roomScene(double step = 0.4) {
   addRectangle(c, {-15, -11, 0}, Eigen::Vector3d::UnitX(), 32, Eigen::Vector3d::UnitY(), 23, step, 40);  // floor
   addRectangle(c, {-15, -11, 0}, Eigen::Vector3d::UnitZ(), 6, Eigen::Vector3d::UnitY(), 23, step, 50);   // wall x=-15
   addRectangle(c, {-15, -11, 0}, Eigen::Vector3d::UnitX(), 32, Eigen::Vector3d::UnitZ(), 6, step, 50);   // wall y=-11
-  addRectangle(c, {-15, 12, 0}, Eigen::Vector3d::UnitZ(), 4, Eigen::Vector3d::UnitX(), 20, step, 50);    // low wall y=12
+  addRectangle(c, {-15, 12, 0}, Eigen::Vector3d::UnitZ(), 4, Eigen::Vector3d::UnitX(), 20, step, 50);  // low wall y=12
   addBox(c, placed(20, {3, 2, 0}), {4, 2, 2.5}, step, 10);
   addBox(c, placed(-35, {-6, -4, 0}), {2, 3, 1.5}, step, 10);
   addBox(c, placed(60, {8, -6, 0}, 8), {3, 1.5, 3}, step, 10);
@@ -136,7 +137,8 @@ inline ScanCloud readKittiBin(const std::filesystem::path& path) {
   }
   ScanCloud cloud;
   cloud.reserve(raw.size() / 4);
-  for (std::size_t i = 0; i + 3 < raw.size(); i += 4) cloud.push_back(ScanPoint(raw[i], raw[i + 1], raw[i + 2], raw[i + 3]));
+  for (std::size_t i = 0; i + 3 < raw.size(); i += 4)
+    cloud.push_back(ScanPoint(raw[i], raw[i + 1], raw[i + 2], raw[i + 3]));
   return cloud;
 }
 

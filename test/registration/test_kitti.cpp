@@ -7,11 +7,10 @@
 #include "scene_helpers.hpp"
 #include "swicp/registration/semantic_icp.hpp"
 #include "swicp/registration/target_normals.hpp"
+#include "shared_data.hpp"
 
 namespace swicp::test {
 namespace {
-
-bool haveKitti() { return std::filesystem::exists(kittiScanPath(0)) && std::filesystem::exists(kittiScanPath(5)); }
 
 // A scan as a pipeline would use it: target = 0.25 m voxels with PCA normals, source = 0.8 m voxels,
 // both without the returns closer than 3 m (the vehicle roof).
@@ -39,7 +38,7 @@ Eigen::Isometry3d coarseToFine(SemanticICP<>& icp, const ScanCloud& source, cons
 // The scan against a rigidly moved copy of itself with 1 cm Gaussian noise per coordinate: the copy's
 // points are not the target's voxel representatives, so this exercises point-to-plane on real geometry.
 TEST(Kitti, SelfRegistrationRecoversRigidMotion) {
-  if (!haveKitti()) GTEST_SKIP() << "KITTI frames not found in " << SWICP_SHARED_DATA_DIR;
+  SWICP_REQUIRE_PATH(kittiScanPath(5));
   const ScanCloud scan = readKittiBin(kittiScanPath(0));
   ASSERT_GT(scan.size(), 100000U);
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
@@ -69,7 +68,7 @@ TEST(Kitti, SelfRegistrationRecoversRigidMotion) {
 // 0.68–0.76 m per frame on these scans; each frame must fall in that band widened by 2 cm, the motion
 // must be smooth (no frame differs from the mean by more than 5 cm), and residuals must be small.
 TEST(Kitti, ConsecutiveScansGiveConsistentMotion) {
-  if (!haveKitti()) GTEST_SKIP() << "KITTI frames not found in " << SWICP_SHARED_DATA_DIR;
+  SWICP_REQUIRE_PATH(kittiScanPath(5));
   std::vector<ScanCloud> scans;
   for (int i = 0; i < 6; ++i) scans.push_back(readKittiBin(kittiScanPath(i)));
   SemanticICP<> icp;
@@ -88,10 +87,11 @@ TEST(Kitti, ConsecutiveScansGiveConsistentMotion) {
     for (const pcl::Correspondence& c : corr) abs_res.push_back(std::sqrt(c.distance));
     std::sort(abs_res.begin(), abs_res.end());
     const double yaw = std::atan2(velocity.linear()(1, 0), velocity.linear()(0, 0)) * 180.0 / M_PI;
-    std::printf("[kitti %d->%d] |t| %.4f m, yaw %.3f deg, %zu/%zu matched, rms p2plane %.4f m, median |p-q| %.4f m,"
-                " weakest/largest eigen %.3g, %d iterations\n",
-                k + 1, k, velocity.translation().norm(), yaw, rep.correspondences, source.size(), rep.rms_residual,
-                abs_res[abs_res.size() / 2], rep.eigenvalues(0) / rep.eigenvalues(5), rep.iterations);
+    std::printf(
+        "[kitti %d->%d] |t| %.4f m, yaw %.3f deg, %zu/%zu matched, rms p2plane %.4f m, median |p-q| %.4f m,"
+        " weakest/largest eigen %.3g, %d iterations\n",
+        k + 1, k, velocity.translation().norm(), yaw, rep.correspondences, source.size(), rep.rms_residual,
+        abs_res[abs_res.size() / 2], rep.eigenvalues(0) / rep.eigenvalues(5), rep.iterations);
     motion.push_back(velocity.translation().norm());
     EXPECT_GT(static_cast<double>(rep.correspondences), 0.7 * static_cast<double>(source.size()));
     EXPECT_LT(rep.rms_residual, 0.1);

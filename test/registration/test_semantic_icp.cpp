@@ -130,7 +130,7 @@ TEST(SemanticIcp, PlaneOnlySceneWithoutProjectionStaysFinite) {
   const AlignResult r = alignTo(icp, sourceFrom(plane, truth, 3));
   ASSERT_TRUE(r.pose.matrix().allFinite());
   EXPECT_NEAR(r.pose.translation().z(), 0.25, 1e-4);
-  EXPECT_LT(r.pose.translation().head<2>().norm(), 0.5);  // no blow-up along the free directions
+  EXPECT_LT(r.pose.translation().head<2>().norm(), 0.5);               // no blow-up along the free directions
   EXPECT_LT(r.report.eigenvalues(2), 1e-9 * r.report.eigenvalues(5));  // three null directions reported
 }
 

@@ -67,7 +67,7 @@ class AppErrors : public testing::Test {
   void SetUp() override {
     if (!fs::exists(kApp)) GTEST_SKIP() << kApp << " is not built";
     dir_ = fs::temp_directory_path() / ("swicp_rel_app_" + std::to_string(::getpid()) + "_" +
-                                         testing::UnitTest::GetInstance()->current_test_info()->name());
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "seq" / "velodyne");
     for (int i = 0; i < 6; ++i) swicp::io::writeKittiBin(scanFile(i), roomScan(0.4 * i));
@@ -84,8 +84,11 @@ class AppErrors : public testing::Test {
 
   [[nodiscard]] RunResult run(const std::string& extra_arguments) const {
     const fs::path err = dir_ / "stderr.txt";
-    const std::string command = "'" + kApp.string() + "' --sequence '" + (dir_ / "seq").string() + "' --quiet " +
-                                extra_arguments + " > /dev/null 2> '" + err.string() + "'";
+    // Appended, not operator+ on a leading literal: GCC 12 warns falsely (-Wrestrict) on the latter.
+    std::string command = "'";
+    command += kApp.string();
+    command += "' --sequence '" + (dir_ / "seq").string() + "' --quiet " + extra_arguments;
+    command += " > /dev/null 2> '" + err.string() + "'";
     const int status = std::system(command.c_str());
     RunResult result;
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

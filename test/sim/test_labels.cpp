@@ -75,9 +75,7 @@ TEST(SimLabels, GroundTruthModeLeavesLabelsAndCertainty) {
   for (const auto& p : scan.cloud) ASSERT_EQ(p.probability, 1.0F);
 }
 
-void writeFile(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void writeFile(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 TEST(SimLabels, ConfigErrorsNameFileAndLine) {
   const auto dir = std::filesystem::path(SWICP_BINARY_DIR) / "test_sim_tmp";

@@ -61,7 +61,8 @@ Trace traceOf(const Scene& scene) {
     const Angles a = anglesOf(pose);
     const double t0 = std::max(0.0, t - half * kDt);
     const double t1 = t0 + 2 * half * kDt;
-    tr.speed.push_back((scene.ego.pose(t1).translation() - scene.ego.pose(t0).translation()).head<2>().norm() / (t1 - t0));
+    tr.speed.push_back((scene.ego.pose(t1).translation() - scene.ego.pose(t0).translation()).head<2>().norm() /
+                       (t1 - t0));
     tr.height.push_back(p.z() - scene.ground->surfaceHeight(p.x(), p.y()));
     tr.z.push_back(p.z());
     double d = a.yaw - previous_yaw;
@@ -124,7 +125,8 @@ double swayAmplitude(const std::vector<double>& x, const std::vector<bool>& keep
 double pathLength(const Scene& scene) {
   double length = 0.0;
   for (std::size_t k = 1; k < scene.frames; ++k)
-    length += (scene.ego.pose(scene.frameTime(k)).translation() - scene.ego.pose(scene.frameTime(k - 1)).translation()).norm();
+    length += (scene.ego.pose(scene.frameTime(k)).translation() - scene.ego.pose(scene.frameTime(k - 1)).translation())
+                  .norm();
   return length;
 }
 
@@ -186,11 +188,11 @@ TEST(SimPlatforms, HandheldWalksWithStopsLookAroundTurnsAndStepSway) {
   const double bob = swayAmplitude(tr.height, walking);
   EXPECT_GT(bob, 0.008);
   EXPECT_LT(bob, 0.05);
-  std::printf("handheld urban seed 41, 60 s: walking speed median %.2f m/s (max %.2f), standing %.1f s (longest %.1f s), "
-              "height %.2f-%.2f m, peak yaw rate %.0f deg/s, pitch sway %.1f deg at %.2f Hz, bob %.1f cm, path %.1f m\n",
-              median(walking_speed), *std::max_element(tr.speed.begin(), tr.speed.end()), standing * kDt,
-              longest_stop * kDt, *hmin, *hmax, peak_yaw_rate / kDeg, pitch_amplitude / kDeg, f_pitch, 100.0 * bob,
-              pathLength(sim.scene()));
+  std::printf(
+      "handheld urban seed 41, 60 s: walking speed median %.2f m/s (max %.2f), standing %.1f s (longest %.1f s), "
+      "height %.2f-%.2f m, peak yaw rate %.0f deg/s, pitch sway %.1f deg at %.2f Hz, bob %.1f cm, path %.1f m\n",
+      median(walking_speed), *std::max_element(tr.speed.begin(), tr.speed.end()), standing * kDt, longest_stop * kDt,
+      *hmin, *hmax, peak_yaw_rate / kDeg, pitch_amplitude / kDeg, f_pitch, 100.0 * bob, pathLength(sim.scene()));
 }
 
 TEST(SimPlatforms, HandheldStopsAndTurnsStaySmoothAndUnder120DegreesPerSecond) {
@@ -229,11 +231,12 @@ TEST(SimPlatforms, LeggedTrotsWithBodyOscillationAtTheGaitFrequency) {
   EXPECT_GT(bounce, 0.006);
   EXPECT_LT(bounce, 0.045);
   EXPECT_LT(maxAbs(tr.yaw_rate), 60.0 * kDeg);  // follows the trail, no look-around
-  std::printf("legged offroad seed 42, 30 s: speed median %.2f m/s (%.2f-%.2f), height %.2f-%.2f m, peak yaw rate "
-              "%.0f deg/s, pitch sway %.1f deg at %.2f Hz, bounce %.1f cm, path %.1f m\n",
-              median(speeds), *std::min_element(speeds.begin() + 100, speeds.end()),
-              *std::max_element(speeds.begin(), speeds.end()), *hmin, *hmax, maxAbs(tr.yaw_rate) / kDeg,
-              pitch_amplitude / kDeg, f, 100.0 * bounce, pathLength(sim.scene()));
+  std::printf(
+      "legged offroad seed 42, 30 s: speed median %.2f m/s (%.2f-%.2f), height %.2f-%.2f m, peak yaw rate "
+      "%.0f deg/s, pitch sway %.1f deg at %.2f Hz, bounce %.1f cm, path %.1f m\n",
+      median(speeds), *std::min_element(speeds.begin() + 100, speeds.end()),
+      *std::max_element(speeds.begin(), speeds.end()), *hmin, *hmax, maxAbs(tr.yaw_rate) / kDeg, pitch_amplitude / kDeg,
+      f, 100.0 * bounce, pathLength(sim.scene()));
 }
 
 /// True when something solid or foliage is within `radius` of `origin` (rays in 400 directions).
@@ -283,7 +286,8 @@ TEST(SimPlatforms, EveryScenarioWorksWithEveryPlatformAndTheWalkwayIsClear) {
       for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
         float ground = 0.0F;
         const Eigen::Vector3f& w = scan.world[i];
-        if (scan.returned[i] != 0 && sim.scene().world.terrain().heightAt(w.x(), w.y(), ground) && w.z() > ground + 0.3F)
+        if (scan.returned[i] != 0 && sim.scene().world.terrain().heightAt(w.x(), w.y(), ground) &&
+            w.z() > ground + 0.3F)
           ++raised;
       }
       EXPECT_GT(raised, 500U);

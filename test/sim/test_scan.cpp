@@ -50,8 +50,8 @@ TEST(SimScan, PointCountsMatchTheSensorModels) {
     const Simulator sim(smallOptions("offroad", "os1-64", 1));
     const auto scan = sim.groundTruthScan(0);
     EXPECT_EQ(scan.cloud.size(), 64U * 2048U);
-    const double returned =
-        static_cast<double>(std::count(scan.returned.begin(), scan.returned.end(), 1)) / static_cast<double>(scan.cloud.size());
+    const double returned = static_cast<double>(std::count(scan.returned.begin(), scan.returned.end(), 1)) /
+                            static_cast<double>(scan.cloud.size());
     EXPECT_GT(returned, 0.45);
     EXPECT_LT(returned, 0.95);
     for (std::size_t i = 0; i < scan.cloud.size(); ++i)
@@ -76,8 +76,8 @@ TEST(SimScan, PointsOnAgentsCarryMovingIdsAndOnlyThey) {
     const auto scan = sim.groundTruthScan(k);
     const double t = scene.frameTime(k);
     const Eigen::Vector3d sensor = sim.lidarPose(k).translation();
-    const auto agents = agentPrimitives(scene.agents, scene.roads, scene.world.terrain(), t, scene.ego.arcLength(t),
-                                        sensor, 1e4);
+    const auto agents =
+        agentPrimitives(scene.agents, scene.roads, scene.world.terrain(), t, scene.ego.arcLength(t), sensor, 1e4);
     for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
       const std::uint32_t id = semanticId(scan.cloud[i].label);
       if (id == 1) continue;  // outliers are spurious returns anywhere
@@ -125,7 +125,8 @@ TEST(SimScan, VegetationIsNotRigidButBuildingsAre) {
   const auto a = sim.groundTruthScan(0);
   const auto b = sim.groundTruthScan(3);
   auto is = [](std::uint32_t want) { return [want](std::uint32_t id) { return id == want; }; };
-  const double building = median(pointToPlane(worldPoints(a, sim.lidarPose(0), is(50)), *worldPoints(b, sim.lidarPose(3), is(50)), 3));
+  const double building =
+      median(pointToPlane(worldPoints(a, sim.lidarPose(0), is(50)), *worldPoints(b, sim.lidarPose(3), is(50)), 3));
   pcl::KdTreeFLANN<ScanPoint> tree;
   const auto veg_a = worldPoints(a, sim.lidarPose(0), is(70));
   const auto veg_b = worldPoints(b, sim.lidarPose(3), is(70));
@@ -169,7 +170,8 @@ TEST(SimScan, GroundIsNotAPlane) {
   mean /= static_cast<double>(road.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& r : road) cov += (r - mean) * (r - mean).transpose();
-  const double rms = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0) / static_cast<double>(road.size()));
+  const double rms = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0) /
+                               static_cast<double>(road.size()));
   EXPECT_GT(rms, 0.025);
   EXPECT_GT(sidewalk_z / n_sidewalk - road_z / n_road, 0.08);
 }

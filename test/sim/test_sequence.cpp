@@ -8,6 +8,7 @@
 #include "sim_fixture.hpp"
 #include "swicp/io/poses.hpp"
 #include "swicp/io/sequence.hpp"
+#include "shared_data.hpp"
 
 namespace swicp::sim::test {
 namespace {
@@ -98,7 +99,7 @@ TEST(SimSequence, StaleFramesOfALongerRunAreRemoved) {
 
 TEST(SimSequence, TrajectoryReplaysKittiGroundTruth) {
   const fs::path poses = fs::path(SWICP_SHARED_DATA_DIR) / "kitti_gt_poses" / "00.txt";
-  if (!fs::exists(poses)) GTEST_SKIP() << "shared KITTI poses not available";
+  SWICP_REQUIRE_PATH(poses);
   SimOptions o = smallOptions("urban", "vlp32", 30);
   o.trajectory = poses;
   const fs::path dir = tempDir("kitti00");

@@ -60,8 +60,11 @@ def test_seed_lists_and_ranges():
         parse_seeds("a-3")
 
 
-@pytest.mark.skipif(not os.path.isfile(KITTI_05), reason="../shared/data/kitti_gt_poses/05.txt not available")
 def test_length_gives_the_frames_for_one_segment_along_a_kitti_trajectory():
+    if not os.path.isfile(KITTI_05):  # the shared data is always there in CI: missing, it is a failure
+        if os.environ.get("CI"):
+            pytest.fail(f"CI: {KITTI_05} missing")
+        pytest.skip(f"{KITTI_05} not available")
     spec = specs.parse_spec(f"sim:urban:trajectory={KITTI_05}:length=800")
     positions = specs.read_kitti_positions(KITTI_05)
     travelled = sum(math.dist(positions[i], positions[i - 1]) for i in range(1, spec["frames"]))

@@ -55,8 +55,9 @@ TEST(PluginParams, DefaultsFamiliesAndErrors) {
     makeParams({{"scael", "1"}});
     FAIL();
   } catch (const ParameterError& e) {
-    EXPECT_STREQ(e.what(), "bad parameter: stage 's': unknown parameter 'scael' (did you mean 'scale'?); valid keys: "
-                           "scale ((0, 10], default 0.5), class.<name> ([0, 1], default none)");
+    EXPECT_STREQ(e.what(),
+                 "bad parameter: stage 's': unknown parameter 'scael' (did you mean 'scale'?); valid keys: "
+                 "scale ((0, 10], default 0.5), class.<name> ([0, 1], default none)");
   }
   EXPECT_THROW(makeParams({{"class.", "1"}}), ParameterError);  // an empty family member is no key
   EXPECT_THROW(makeParams({{"class.car", "2"}}), ParameterError);

@@ -37,8 +37,10 @@ class ScopedEnv {
     setenv(name, value.c_str(), 1);
   }
   ~ScopedEnv() {
-    if (old_) setenv(name_, old_->c_str(), 1);
-    else unsetenv(name_);
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
   }
 
  private:
@@ -105,7 +107,7 @@ TEST(PluginLoader, NotFoundListsWhereItLookedAndWhatExists) {
     EXPECT_TRUE(contains(message, "weight plugin 'stabilty' not found")) << message;
     EXPECT_TRUE(contains(message, testPluginDir().string())) << message;
     EXPECT_TRUE(contains(message, builtinPluginDir().string())) << message;
-    EXPECT_TRUE(contains(message, "stability")) << message;   // what exists
+    EXPECT_TRUE(contains(message, "stability")) << message;  // what exists
     EXPECT_TRUE(contains(message, "test_constant")) << message;
   }
 }

@@ -73,10 +73,14 @@ TEST(WeightPipeline, MinCombineAndExponent) {
 TEST(WeightPipeline, OrderMattersForMin) {
   // min then multiply: (0.5 min p) * 3 vs multiply then min: (0.5 * 3) min p
   const std::string three = "[stage.c]\nplugin = test_constant\nvalue = 3\n";
-  auto first = pipelineFrom("[pipeline]\nstages = a, b, c\n[stage.a]\nplugin = test_constant\nvalue = 0.5\n"
-                            "[stage.b]\nplugin = test_constant\nper_point = probability\ncombine = min\n" + three);
-  auto second = pipelineFrom("[pipeline]\nstages = a, c, b\n[stage.a]\nplugin = test_constant\nvalue = 0.5\n"
-                             "[stage.b]\nplugin = test_constant\nper_point = probability\ncombine = min\n" + three);
+  auto first = pipelineFrom(
+      "[pipeline]\nstages = a, b, c\n[stage.a]\nplugin = test_constant\nvalue = 0.5\n"
+      "[stage.b]\nplugin = test_constant\nper_point = probability\ncombine = min\n" +
+      three);
+  auto second = pipelineFrom(
+      "[pipeline]\nstages = a, c, b\n[stage.a]\nplugin = test_constant\nvalue = 0.5\n"
+      "[stage.b]\nplugin = test_constant\nper_point = probability\ncombine = min\n" +
+      three);
   const BatchData batch = probabilities({0.2F, 0.9F});
   const auto w1 = run(first, batch);
   const auto w2 = run(second, batch);
@@ -93,8 +97,9 @@ TEST(WeightPipeline, NoStagesMeansUniformWeights) {
 }
 
 TEST(WeightPipeline, NanNegativeAndInfiniteOutputsAreSanitisedAndCounted) {
-  auto pipeline = pipelineFrom("[pipeline]\nstages = bad, half\n[stage.bad]\nplugin = test_bad_values\n"
-                               "[stage.half]\nplugin = test_constant\nvalue = 0.5\n");
+  auto pipeline = pipelineFrom(
+      "[pipeline]\nstages = bad, half\n[stage.bad]\nplugin = test_bad_values\n"
+      "[stage.half]\nplugin = test_constant\nvalue = 0.5\n");
   const auto w = run(pipeline, probabilities({1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_EQ(w, (std::vector<float>{0, 0, 0, 0.25F, 0, 0, 0, 0.25F}));
   EXPECT_EQ(pipeline.lastSanitizedCount(), 6U);
@@ -125,8 +130,9 @@ TEST(WeightPipeline, IncompleteBatchIsAnError) {
 }
 
 TEST(WeightPipeline, ClassAndCategoryMassOfLastCall) {
-  auto pipeline = pipelineFrom("[pipeline]\nstages = lambda\n[stage.lambda]\nplugin = class_weight\n"
-                               "class.car = 0.25\ncategory.structure = 2\n");
+  auto pipeline = pipelineFrom(
+      "[pipeline]\nstages = lambda\n[stage.lambda]\nplugin = class_weight\n"
+      "class.car = 0.25\ncategory.structure = 2\n");
   BatchData batch;
   for (const std::uint32_t label : {10U, 10U, 50U, 40U, 7777U}) batch.add(Correspondence{label, 1, 40, 1, 0, 10});
   run(pipeline, batch);
@@ -153,8 +159,9 @@ TEST(WeightPipeline, DescribeNamesStagesModesAndFiles) {
 }
 
 TEST(WeightPipelineConfig, MisspeltParameterIsRejectedWithLineAndSuggestion) {
-  const WeightError e = pipelineError("[pipeline]\nstages = robust\n[stage.robust]\nplugin = robust_kernel\n"
-                                      "kernal = cauchy\n");
+  const WeightError e = pipelineError(
+      "[pipeline]\nstages = robust\n[stage.robust]\nplugin = robust_kernel\n"
+      "kernal = cauchy\n");
   EXPECT_EQ(e.kind(), Kind::bad_parameter);
   EXPECT_TRUE(contains(e.what(), "test.ini:5: stage 'robust': unknown parameter 'kernal' (did you mean 'kernel'?)"))
       << e.what();
@@ -169,11 +176,13 @@ TEST(WeightPipelineConfig, OutOfRangeParameterIsRejected) {
 }
 
 TEST(WeightPipelineConfig, MisspeltClassIsBadParameterWithSuggestion) {
-  const WeightError e = pipelineError("[pipeline]\nstages = class_weight\n[stage.class_weight]\n"
-                                      "category.road = 1\nclass.side-walk = 0.5\n");
+  const WeightError e = pipelineError(
+      "[pipeline]\nstages = class_weight\n[stage.class_weight]\n"
+      "category.road = 1\nclass.side-walk = 0.5\n");
   EXPECT_EQ(e.kind(), Kind::bad_parameter);
-  EXPECT_TRUE(contains(e.what(), "test.ini:5: stage 'class_weight': unknown class 'side-walk' in ontology "
-                                 "semantickitti (did you mean 'sidewalk'?)"))
+  EXPECT_TRUE(contains(e.what(),
+                       "test.ini:5: stage 'class_weight': unknown class 'side-walk' in ontology "
+                       "semantickitti (did you mean 'sidewalk'?)"))
       << e.what();
 }
 

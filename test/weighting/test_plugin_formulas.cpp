@@ -30,15 +30,15 @@ Correspondence labelled(std::uint32_t scan, float p, std::uint32_t map, float ma
 
 TEST(StabilityPlugin, HardStepAtMinObservations) {
   DirectPolicy policy("stability", {{"min_observations", "3"}});
-  const auto w = policy.compute(BatchData({withObservations(0), withObservations(2), withObservations(3),
-                                           withObservations(50)}));
+  const auto w =
+      policy.compute(BatchData({withObservations(0), withObservations(2), withObservations(3), withObservations(50)}));
   EXPECT_EQ(w, (std::vector<float>{0.0F, 0.0F, 1.0F, 1.0F}));
 }
 
 TEST(StabilityPlugin, SoftRampRisesLinearlyToOneAtK) {
   DirectPolicy policy("stability", {{"min_observations", "5"}, {"ramp", "4"}, {"unstable_weight", "0.2"}});
-  const auto w = policy.compute(BatchData({withObservations(0), withObservations(1), withObservations(3),
-                                           withObservations(5)}));
+  const auto w =
+      policy.compute(BatchData({withObservations(0), withObservations(1), withObservations(3), withObservations(5)}));
   // Ramp from 0.2 at k - r = 1 to 1 at k = 5: at n = 3 halfway, 0.2 + 0.8 * 0.5.
   EXPECT_FLOAT_EQ(w[0], 0.2F);
   EXPECT_FLOAT_EQ(w[1], 0.2F);
@@ -97,9 +97,9 @@ TEST(RobustKernelPlugin, SubsampledMadEstimatesTheResidualSigma) {
 
 TEST(SemanticCompatibilityPlugin, AgreeGivesPDisagreeGivesOneMinusP) {
   DirectPolicy policy("semantic_compatibility", {});
-  const auto w = policy.compute(BatchData({labelled(kCar, 0.8F, kCar), labelled(kCar, 0.8F, kBuilding),
-                                           labelled(kMovingCar, 0.9F, kCar), labelled(kUnlabeled, 0.9F, kCar),
-                                           labelled(kRoad, 0.7F, kUnlabeled)}));
+  const auto w = policy.compute(
+      BatchData({labelled(kCar, 0.8F, kCar), labelled(kCar, 0.8F, kBuilding), labelled(kMovingCar, 0.9F, kCar),
+                 labelled(kUnlabeled, 0.9F, kCar), labelled(kRoad, 0.7F, kUnlabeled)}));
   EXPECT_FLOAT_EQ(w[0], 0.8F);
   EXPECT_NEAR(w[1], 0.2F, 1e-6);
   EXPECT_FLOAT_EQ(w[2], 0.9F);  // base_class: moving-car agrees with car
@@ -119,8 +119,8 @@ TEST(SemanticCompatibilityPlugin, AgreementModes) {
 
 TEST(SemanticCompatibilityPlugin, MovableOnlyPenalisesOnlyMovableMapLabels) {
   DirectPolicy policy("semantic_compatibility", {{"movable_only", "true"}});
-  const auto w = policy.compute(BatchData({labelled(kCar, 0.9F, kBuilding), labelled(kBuilding, 0.9F, kCar),
-                                           labelled(kBuilding, 0.9F, kMovingPerson)}));
+  const auto w = policy.compute(BatchData(
+      {labelled(kCar, 0.9F, kBuilding), labelled(kBuilding, 0.9F, kCar), labelled(kBuilding, 0.9F, kMovingPerson)}));
   EXPECT_FLOAT_EQ(w[0], 1.0F);  // map label static: no penalty
   EXPECT_NEAR(w[1], 0.1F, 1e-6);
   EXPECT_NEAR(w[2], 0.1F, 1e-6);
@@ -137,11 +137,12 @@ TEST(SemanticCompatibilityPlugin, ProbabilitySourceAndFloor) {
 }
 
 TEST(ClassWeightPlugin, ClassThenCategoryThenDefault) {
-  DirectPolicy policy("class_weight", {{"class.car", "0.2"}, {"category.vehicle", "0.5"},
-                                       {"category.structure", "2"}, {"default", "0.7"}});
-  const auto w = policy.compute(BatchData({labelled(kCar, 1, kRoad), labelled(kTruck, 1, kRoad),
-                                           labelled(kBuilding, 1, kRoad), labelled(kRoad, 1, kCar),
-                                           labelled(12345, 1, kCar)}));
+  DirectPolicy policy(
+      "class_weight",
+      {{"class.car", "0.2"}, {"category.vehicle", "0.5"}, {"category.structure", "2"}, {"default", "0.7"}});
+  const auto w =
+      policy.compute(BatchData({labelled(kCar, 1, kRoad), labelled(kTruck, 1, kRoad), labelled(kBuilding, 1, kRoad),
+                                labelled(kRoad, 1, kCar), labelled(12345, 1, kCar)}));
   EXPECT_FLOAT_EQ(w[0], 0.2F);  // class key wins
   EXPECT_FLOAT_EQ(w[1], 0.5F);  // category key
   EXPECT_FLOAT_EQ(w[2], 2.0F);
@@ -169,7 +170,8 @@ void expectCreateError(const std::string& plugin, const std::vector<std::pair<st
     FAIL() << "expected create to fail";
   } catch (const WeightError& e) {
     EXPECT_EQ(e.kind(), WeightError::Kind::create_failed);
-    for (const auto& fragment : fragments) EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    for (const auto& fragment : fragments)
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
 }
 
@@ -194,11 +196,11 @@ TEST(DynamicFilterPlugin, DefaultRemovesMovingClassesOnEitherSide) {
 }
 
 TEST(DynamicFilterPlugin, NamedClassesCategoriesAndScanOnly) {
-  DirectPolicy policy("dynamic_filter", {{"classes", "person, bicyclist"}, {"categories", "vegetation"},
-                                         {"label", "scan"}});
-  const auto w = policy.compute(BatchData({labelled(kPerson, 1, kRoad), labelled(kBicyclist, 1, kRoad),
-                                           labelled(kVegetation, 1, kRoad), labelled(kRoad, 1, kPerson),
-                                           labelled(kMovingCar, 1, kRoad)}));
+  DirectPolicy policy("dynamic_filter",
+                      {{"classes", "person, bicyclist"}, {"categories", "vegetation"}, {"label", "scan"}});
+  const auto w = policy.compute(
+      BatchData({labelled(kPerson, 1, kRoad), labelled(kBicyclist, 1, kRoad), labelled(kVegetation, 1, kRoad),
+                 labelled(kRoad, 1, kPerson), labelled(kMovingCar, 1, kRoad)}));
   EXPECT_EQ(w, (std::vector<float>{0.0F, 0.0F, 0.0F, 1.0F, 1.0F}));
   expectCreateError("dynamic_filter", {{"classes", "persn"}}, {"unknown class 'persn'", "did you mean 'person'"});
 }

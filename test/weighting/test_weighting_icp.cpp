@@ -74,26 +74,30 @@ ScanCloud::Ptr scan(std::uint32_t removed = 0xFFFF, std::uint32_t doubled = 0xFF
     Eigen::Vector3f p = m.getVector3fMap();
     if (m.label == kCar) p.x() += 0.5F;
     const Eigen::Vector3f s = to_scan * p;
-    for (int copy = 0; copy < (m.label == doubled ? 2 : 1); ++copy) cloud->push_back(ScanPoint(s.x(), s.y(), s.z(), 0, m.label, 0.9F));
+    for (int copy = 0; copy < (m.label == doubled ? 2 : 1); ++copy)
+      cloud->push_back(ScanPoint(s.x(), s.y(), s.z(), 0, m.label, 0.9F));
   }
   return cloud;
 }
 
 std::string config(const std::string& lambda_keys) {
   return "[pipeline]\nstages = stability, robust_kernel, semantic_compatibility, class_weight\n"
-         "[stage.robust_kernel]\nscale = 0.3\n[stage.class_weight]\n" + lambda_keys;
+         "[stage.robust_kernel]\nscale = 0.3\n[stage.class_weight]\n" +
+         lambda_keys;
 }
 
 Eigen::Matrix4f align(const ScanCloud::Ptr& source, const std::string& ini) {
   const LabelMap labels = LabelMap::builtin("semantickitti");
-  auto pipeline = std::make_shared<WeightPipeline>(WeightPipeline::fromConfig(IniDocument::parse(ini, "icp.ini"), labels));
+  auto pipeline =
+      std::make_shared<WeightPipeline>(WeightPipeline::fromConfig(IniDocument::parse(ini, "icp.ini"), labels));
   SemanticICP<> icp;
   icp.setInputSource(source);
   icp.setInputTarget(std::make_shared<MapCloud>(scene()));
   icp.setMaxCorrespondenceDistance(1.0);
   icp.setMaximumIterations(40);
   icp.setNumberOfThreads(1);
-  icp.setWeightFunction([pipeline](const swicp_weight_batch& b, float* w, std::string& e) { return pipeline->compute(b, w, e); });
+  icp.setWeightFunction(
+      [pipeline](const swicp_weight_batch& b, float* w, std::string& e) { return pipeline->compute(b, w, e); });
   ScanCloud aligned;
   icp.align(aligned, Eigen::Matrix4f::Identity());
   EXPECT_TRUE(icp.hasConverged()) << icp.report().failure << icp.report().weight_error;

@@ -92,7 +92,8 @@ IniDocument IniDocument::parse(const std::string& text, const std::filesystem::p
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#' || line[0] == ';') continue;
     if (line.front() == '[') {
-      if (line.back() != ']' || line.size() < 3) failAtLine(origin, line_number, "malformed section header '" + line + "'");
+      if (line.back() != ']' || line.size() < 3)
+        failAtLine(origin, line_number, "malformed section header '" + line + "'");
       const std::string name = trim(line.substr(1, line.size() - 2));
       if (doc.section(name) != nullptr) failAtLine(origin, line_number, "duplicate section [" + name + "]");
       doc.sections_.push_back(IniSection{name, line_number, {}});

@@ -32,8 +32,8 @@ void appendKittiTable(std::ostringstream& out, const KittiMetric& kitti) {
   out << "  length [m]  segments  translation [%]  rotation [deg/100 m]\n";
   for (const auto& row : kitti.per_length) {
     const bool any = row.segment_count > 0;
-    out << "  " << padLeft(fixed(row.length_m, 0), 10) << "  " << padLeft(std::to_string(row.segment_count), 8)
-        << "  " << padLeft(any ? fixed(row.translation_percent, 4) : "-", 15) << "  "
+    out << "  " << padLeft(fixed(row.length_m, 0), 10) << "  " << padLeft(std::to_string(row.segment_count), 8) << "  "
+        << padLeft(any ? fixed(row.translation_percent, 4) : "-", 15) << "  "
         << padLeft(any ? fixed(row.rotation_deg_per_100m, 4) : "-", 20) << '\n';
   }
 }
@@ -47,18 +47,18 @@ void appendStatsRow(std::ostringstream& out, const std::string& name, const Erro
 std::string jsonStats(const ErrorStats& s) {
   const bool any = s.count > 0;
   auto value = [any](double v) { return any ? jsonNumber(v) : std::string("null"); };
-  return "{\"count\": " + std::to_string(s.count) + ", \"rmse\": " + value(s.rmse) + ", \"mean\": " +
-         value(s.mean) + ", \"median\": " + value(s.median) + ", \"max\": " + value(s.max) + "}";
+  return "{\"count\": " + std::to_string(s.count) + ", \"rmse\": " + value(s.rmse) + ", \"mean\": " + value(s.mean) +
+         ", \"median\": " + value(s.median) + ", \"max\": " + value(s.max) + "}";
 }
 
 std::string jsonKitti(const KittiMetric& k) {
   auto value = [&k](double v) { return k.has_segments ? jsonNumber(v) : std::string("null"); };
-  std::string out = "{\n    \"has_segments\": " + std::string(k.has_segments ? "true" : "false") +
-                    ",\n    \"message\": " +
-                    (k.has_segments ? std::string("null") : jsonString("no segment >= 100 m")) +
-                    ",\n    \"segment_count\": " + std::to_string(k.segment_count) +
-                    ",\n    \"translation_percent\": " + value(k.translation_percent) +
-                    ",\n    \"rotation_deg_per_100m\": " + value(k.rotation_deg_per_100m) + ",\n    \"per_length\": [";
+  std::string out =
+      "{\n    \"has_segments\": " + std::string(k.has_segments ? "true" : "false") +
+      ",\n    \"message\": " + (k.has_segments ? std::string("null") : jsonString("no segment >= 100 m")) +
+      ",\n    \"segment_count\": " + std::to_string(k.segment_count) +
+      ",\n    \"translation_percent\": " + value(k.translation_percent) +
+      ",\n    \"rotation_deg_per_100m\": " + value(k.rotation_deg_per_100m) + ",\n    \"per_length\": [";
   for (std::size_t i = 0; i < k.per_length.size(); ++i) {
     const auto& row = k.per_length[i];
     const bool any = row.segment_count > 0;
@@ -104,11 +104,21 @@ std::string jsonString(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           std::array<char, 8> buffer{};

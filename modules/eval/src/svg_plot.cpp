@@ -13,8 +13,8 @@ namespace swicp::eval {
 namespace {
 
 struct View {
-  int axis_h = 0;  // coordinate plotted to the right
-  int axis_v = 2;  // coordinate plotted upwards
+  int axis_h = 0;                         // coordinate plotted to the right
+  int axis_v = 2;                         // coordinate plotted upwards
   double min_h = 0, min_v = 0, span = 1;  // square data window (equal aspect)
   double origin_px = 70, plot_px = 660;
 };
@@ -38,11 +38,20 @@ std::string xmlEscape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -116,11 +125,11 @@ void writeGrid(std::ofstream& out, const View& v) {
   for (double u = std::ceil(v.min_v / step) * step; u <= v.min_v + v.span; u += step) {
     const double y = toY(v, u);
     out << "<line x1=\"" << v.origin_px << "\" y1=\"" << num(y) << "\" x2=\"" << right << "\" y2=\"" << num(y)
-        << "\"/><text stroke=\"none\" x=\"" << v.origin_px - 6 << "\" y=\"" << num(y + 4)
-        << "\" text-anchor=\"end\">" << tickLabel(u, step) << "</text>\n";
+        << "\"/><text stroke=\"none\" x=\"" << v.origin_px - 6 << "\" y=\"" << num(y + 4) << "\" text-anchor=\"end\">"
+        << tickLabel(u, step) << "</text>\n";
   }
-  out << "</g>\n<rect x=\"" << v.origin_px << "\" y=\"" << v.origin_px << "\" width=\"" << v.plot_px
-      << "\" height=\"" << v.plot_px << "\" fill=\"none\" stroke=\"#333333\"/>\n";
+  out << "</g>\n<rect x=\"" << v.origin_px << "\" y=\"" << v.origin_px << "\" width=\"" << v.plot_px << "\" height=\""
+      << v.plot_px << "\" fill=\"none\" stroke=\"#333333\"/>\n";
   out << "<text x=\"" << v.origin_px + v.plot_px / 2 << "\" y=\"" << bottom + 40
       << "\" text-anchor=\"middle\" font-size=\"14\">" << names[v.axis_h] << " [m] (grid " << tickLabel(step, step)
       << " m)</text>\n";
@@ -131,15 +140,16 @@ void writeGrid(std::ofstream& out, const View& v) {
 void writePath(std::ofstream& out, const View& v, const Trajectory& t, const char* colour, const char* dash) {
   if (t.empty()) return;
   out << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" " << dash << "points=\"";
-  for (const auto& p : t) out << num(toX(v, p.translation()[v.axis_h])) << ',' << num(toY(v, p.translation()[v.axis_v])) << ' ';
+  for (const auto& p : t)
+    out << num(toX(v, p.translation()[v.axis_h])) << ',' << num(toY(v, p.translation()[v.axis_v])) << ' ';
   out << "\"/>\n";
 }
 
 void writeLegend(std::ofstream& out, const View& v, const std::string& title, const Trajectory& gt) {
   const double x = v.origin_px + 10;
   const double y = v.origin_px + 20;
-  out << "<text x=\"" << v.origin_px << "\" y=\"" << v.origin_px - 20 << "\" font-size=\"16\">"
-      << xmlEscape(title) << "</text>\n";
+  out << "<text x=\"" << v.origin_px << "\" y=\"" << v.origin_px - 20 << "\" font-size=\"16\">" << xmlEscape(title)
+      << "</text>\n";
   out << "<rect x=\"" << x - 5 << "\" y=\"" << y - 14 << "\" width=\"170\" height=\"64\" fill=\"white\" "
       << "fill-opacity=\"0.85\" stroke=\"#999999\"/>\n";
   out << "<line x1=\"" << x << "\" y1=\"" << y - 4 << "\" x2=\"" << x + 30 << "\" y2=\"" << y - 4

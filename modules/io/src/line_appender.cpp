@@ -28,7 +28,8 @@ void LineAppender::append(const std::string& line) {
   out_.close();
   std::error_code ec;
   std::filesystem::resize_file(path_, complete_bytes_, ec);
-  fail(path_, "write failed (disk full?); kept the " + std::string(ec ? "file as it was" : "complete lines written so far"));
+  fail(path_,
+       "write failed (disk full?); kept the " + std::string(ec ? "file as it was" : "complete lines written so far"));
 }
 
 }  // namespace swicp::io

@@ -25,26 +25,39 @@ double load(const std::uint8_t* ptr) {
 
 double fieldValue(std::uint8_t datatype, const std::uint8_t* ptr) {
   switch (datatype) {
-    case pcl::PCLPointField::INT8: return load<std::int8_t>(ptr);
-    case pcl::PCLPointField::UINT8: return load<std::uint8_t>(ptr);
-    case pcl::PCLPointField::INT16: return load<std::int16_t>(ptr);
-    case pcl::PCLPointField::UINT16: return load<std::uint16_t>(ptr);
-    case pcl::PCLPointField::INT32: return load<std::int32_t>(ptr);
-    case pcl::PCLPointField::UINT32: return load<std::uint32_t>(ptr);
-    case pcl::PCLPointField::FLOAT32: return load<float>(ptr);
-    case pcl::PCLPointField::FLOAT64: return load<double>(ptr);
-    default: return std::numeric_limits<double>::quiet_NaN();
+    case pcl::PCLPointField::INT8:
+      return load<std::int8_t>(ptr);
+    case pcl::PCLPointField::UINT8:
+      return load<std::uint8_t>(ptr);
+    case pcl::PCLPointField::INT16:
+      return load<std::int16_t>(ptr);
+    case pcl::PCLPointField::UINT16:
+      return load<std::uint16_t>(ptr);
+    case pcl::PCLPointField::INT32:
+      return load<std::int32_t>(ptr);
+    case pcl::PCLPointField::UINT32:
+      return load<std::uint32_t>(ptr);
+    case pcl::PCLPointField::FLOAT32:
+      return load<float>(ptr);
+    case pcl::PCLPointField::FLOAT64:
+      return load<double>(ptr);
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
 std::size_t fieldBytes(std::uint8_t datatype) {
   switch (datatype) {
     case pcl::PCLPointField::INT8:
-    case pcl::PCLPointField::UINT8: return 1;
+    case pcl::PCLPointField::UINT8:
+      return 1;
     case pcl::PCLPointField::INT16:
-    case pcl::PCLPointField::UINT16: return 2;
-    case pcl::PCLPointField::FLOAT64: return 8;
-    default: return 4;
+    case pcl::PCLPointField::UINT16:
+      return 2;
+    case pcl::PCLPointField::FLOAT64:
+      return 8;
+    default:
+      return 4;
   }
 }
 
@@ -83,8 +96,7 @@ void requireConsistentLayout(const pcl::PCLPointCloud2& blob, const std::filesys
     }
   }
   const std::size_t row_bytes = static_cast<std::size_t>(blob.width) * blob.point_step;
-  if (blob.row_step < row_bytes ||
-      static_cast<std::size_t>(blob.row_step) * blob.height > blob.data.size()) {
+  if (blob.row_step < row_bytes || static_cast<std::size_t>(blob.row_step) * blob.height > blob.data.size()) {
     fail(path, "point data is shorter than the header's WIDTH x HEIGHT");
   }
 }
@@ -108,8 +120,8 @@ std::optional<std::vector<double>> column(const pcl::PCLPointCloud2& blob, const
   values.reserve(static_cast<std::size_t>(blob.width) * blob.height);
   for (std::uint32_t r = 0; r < blob.height; ++r) {
     for (std::uint32_t c = 0; c < blob.width; ++c) {
-      const std::size_t offset = static_cast<std::size_t>(r) * blob.row_step +
-                                 static_cast<std::size_t>(c) * blob.point_step + field->offset;
+      const std::size_t offset =
+          static_cast<std::size_t>(r) * blob.row_step + static_cast<std::size_t>(c) * blob.point_step + field->offset;
       values.push_back(fieldValue(field->datatype, blob.data.data() + offset));
     }
   }
@@ -125,8 +137,8 @@ std::vector<double> requiredColumn(const pcl::PCLPointCloud2& blob, const std::s
 
 std::uint32_t labelValue(double value, std::size_t index, const std::filesystem::path& path) {
   if (!std::isfinite(value) || value < 0.0 || value > 4294967295.0 || value != std::floor(value)) {
-    fail(path, "point " + std::to_string(index) + " has label " + std::to_string(value) +
-                   ", not an integer in [0, 2^32-1]");
+    fail(path,
+         "point " + std::to_string(index) + " has label " + std::to_string(value) + ", not an integer in [0, 2^32-1]");
   }
   return static_cast<std::uint32_t>(value);
 }

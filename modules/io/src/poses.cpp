@@ -31,7 +31,8 @@ void checkRotation(const Eigen::Matrix3d& R, const std::filesystem::path& path, 
 /// metric uses; such a value is a corrupt file, not a trajectory.
 void checkTranslation(const Eigen::Vector3d& t, const std::filesystem::path& path, std::size_t line) {
   if (t.cwiseAbs().maxCoeff() > kMaxTranslation) {
-    failAtLine(path, line, "translation " + formatNumber(t.cwiseAbs().maxCoeff()) + " m is implausibly large (> 1e9 m)");
+    failAtLine(path, line,
+               "translation " + formatNumber(t.cwiseAbs().maxCoeff()) + " m is implausibly large (> 1e9 m)");
   }
 }
 
@@ -43,7 +44,8 @@ Eigen::Isometry3d poseFromRowMajor(const std::vector<double>& v, std::size_t fir
   return pose;
 }
 
-void requireNoGapBlank(const std::vector<detail::TextLine>& lines, std::size_t index, const std::filesystem::path& path) {
+void requireNoGapBlank(const std::vector<detail::TextLine>& lines, std::size_t index,
+                       const std::filesystem::path& path) {
   for (std::size_t j = index + 1; j < lines.size(); ++j) {
     if (!detail::isBlank(lines[j].text)) {
       failAtLine(path, lines[index].number, "blank line inside the file (only trailing blank lines are allowed)");
@@ -61,8 +63,8 @@ std::string tumLine(const Eigen::Isometry3d& pose, double time) {
   q.normalize();
   const Eigen::Vector3d t = pose.translation();
   std::ostringstream line;
-  line << std::setprecision(17) << time << ' ' << std::setprecision(10) << t.x() << ' ' << t.y() << ' ' << t.z()
-       << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w();
+  line << std::setprecision(17) << time << ' ' << std::setprecision(10) << t.x() << ' ' << t.y() << ' ' << t.z() << ' '
+       << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w();
   return line.str();
 }
 
@@ -110,9 +112,7 @@ void writeKittiPoses(const std::filesystem::path& path, const Trajectory& poses)
 
 void KittiPoseWriter::open(const std::filesystem::path& path) { out_.open(path, /*create_parent=*/true); }
 
-void KittiPoseWriter::append(const Eigen::Isometry3d& pose) {
-  out_.append(kittiPoseLine(pose));
-}
+void KittiPoseWriter::append(const Eigen::Isometry3d& pose) { out_.append(kittiPoseLine(pose)); }
 
 void writeTumPoses(const std::filesystem::path& path, const Trajectory& poses, const std::vector<double>& times) {
   if (times.size() != poses.size()) {
@@ -131,8 +131,9 @@ Trajectory readTumPoses(const std::filesystem::path& path, std::vector<double>* 
   for (const auto& line : detail::readLines(path)) {
     if (detail::isBlank(line.text) || line.text.find_first_not_of(" \t") == line.text.find('#')) continue;
     const std::vector<double> v = detail::parseNumbers(line.text, path, line.number);
-    if (v.size() != 8) failAtLine(path, line.number, "expected 8 numbers (time tx ty tz qx qy qz qw), found " +
-                                                         std::to_string(v.size()));
+    if (v.size() != 8)
+      failAtLine(path, line.number,
+                 "expected 8 numbers (time tx ty tz qx qy qz qw), found " + std::to_string(v.size()));
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > kRotationTolerance) failAtLine(path, line.number, "quaternion is not unit length");
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -149,9 +150,7 @@ Trajectory readTumPoses(const std::filesystem::path& path, std::vector<double>* 
 
 void TumPoseWriter::open(const std::filesystem::path& path) { out_.open(path, /*create_parent=*/true); }
 
-void TumPoseWriter::append(const Eigen::Isometry3d& pose, double time) {
-  out_.append(tumLine(pose, time));
-}
+void TumPoseWriter::append(const Eigen::Isometry3d& pose, double time) { out_.append(tumLine(pose, time)); }
 
 Eigen::Isometry3d readCalibTr(const std::filesystem::path& path) {
   for (const auto& line : detail::readLines(path)) {

@@ -90,8 +90,7 @@ std::vector<float> readProbabilities(const std::filesystem::path& path, std::siz
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i]) || values[i] < 0.0F || values[i] > 1.0F) {
       failAtByte(path, i * sizeof(float),
-                 "probability of point " + std::to_string(i) + " is " + std::to_string(values[i]) +
-                     ", outside [0, 1]");
+                 "probability of point " + std::to_string(i) + " is " + std::to_string(values[i]) + ", outside [0, 1]");
     }
   }
   return values;

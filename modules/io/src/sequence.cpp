@@ -74,9 +74,12 @@ fs::path sidecarFile(const fs::path& folder, const fs::path& scan, const std::st
 
 std::string layoutName(Layout layout) {
   switch (layout) {
-    case Layout::kitti: return "kitti";
-    case Layout::rellis: return "rellis";
-    case Layout::pcd: return "pcd";
+    case Layout::kitti:
+      return "kitti";
+    case Layout::rellis:
+      return "rellis";
+    case Layout::pcd:
+      return "pcd";
   }
   return "unknown";
 }
@@ -176,7 +179,8 @@ void Sequence::loadTextFiles() {
       if (layout_ != Layout::rellis) throw;
     }
   }
-  if (isFile(dir_ / "poses.txt")) ground_truth_ = selectFrames(readKittiPoses(dir_ / "poses.txt"), numbers, dir_ / "poses.txt");
+  if (isFile(dir_ / "poses.txt"))
+    ground_truth_ = selectFrames(readKittiPoses(dir_ / "poses.txt"), numbers, dir_ / "poses.txt");
   if (isFile(dir_ / "times.txt")) times_ = selectFrames(readTimes(dir_ / "times.txt"), numbers, dir_ / "times.txt");
 }
 

@@ -44,9 +44,7 @@ std::vector<double> parseNumbers(const std::string& text, const std::filesystem:
   return numbers;
 }
 
-bool isBlank(const std::string& text) {
-  return text.find_first_not_of(" \t\r\n") == std::string::npos;
-}
+bool isBlank(const std::string& text) { return text.find_first_not_of(" \t\r\n") == std::string::npos; }
 
 void openForWriting(std::ofstream& out, const std::filesystem::path& path) {
   if (path.has_parent_path()) {

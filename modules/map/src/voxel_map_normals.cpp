@@ -51,7 +51,8 @@ std::size_t VoxelMap::recomputeDirtyNormals() {
   // arithmetic here. The order does not change any result.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
   order.reserve(dirty_.size());
-  for (const std::uint32_t index : dirty_) order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
+  for (const std::uint32_t index : dirty_)
+    order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
   std::sort(order.begin(), order.end());
   for (std::size_t i = 0; i < order.size(); ++i) dirty_[i] = order[i].second;
   // Each estimate reads positions and writes only its own point, so any split gives the same result.

@@ -58,8 +58,10 @@ std::vector<std::uint32_t> VoxelMap::detachFarPoints(const Eigen::Vector3f& cent
       for (const Entry& e : entries) {
         if (near_sq > radius_sq || beyond(e)) removed.push_back(e.index);
       }
-      if (near_sq > radius_sq) entries.clear();
-      else entries.erase(std::remove_if(entries.begin(), entries.end(), beyond), entries.end());
+      if (near_sq > radius_sq)
+        entries.clear();
+      else
+        entries.erase(std::remove_if(entries.begin(), entries.end(), beyond), entries.end());
     }
     if (entries.empty()) {
       voxels_.eraseAt(i);  // the last voxel moves to i: look at i again

@@ -23,18 +23,18 @@ int VoxelMap::nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_di
   int best = -1;
   detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, q, &best_sq,
                         [&](const Voxel& voxel, float /*gap_sq*/) {
-    for (const Entry& e : voxel.entries) {
-      const float dx = e.x - q.x();
-      const float dy = e.y - q.y();
-      const float dz = e.z - q.z();
-      const float d = dx * dx + dy * dy + dz * dz;
-      const int index = static_cast<int>(e.index);
-      if (d < best_sq || (d == best_sq && (best < 0 || index < best))) {
-        best_sq = d;
-        best = index;
-      }
-    }
-  });
+                          for (const Entry& e : voxel.entries) {
+                            const float dx = e.x - q.x();
+                            const float dy = e.y - q.y();
+                            const float dz = e.z - q.z();
+                            const float d = dx * dx + dy * dy + dz * dz;
+                            const int index = static_cast<int>(e.index);
+                            if (d < best_sq || (d == best_sq && (best < 0 || index < best))) {
+                              best_sq = d;
+                              best = index;
+                            }
+                          }
+                        });
   if (best >= 0 && sq_dist != nullptr) *sq_dist = best_sq;
   return best;
 }

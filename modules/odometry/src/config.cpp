@@ -34,7 +34,8 @@ const std::vector<Binding>& bindings() {
        SWICP_FIELD(odometry.min_range)},
       {"odometry", "max_range", 1.0, 1000.0, "drop returns farther than this (m)", SWICP_FIELD(odometry.max_range)},
       {"odometry", "map_voxel_size", 0.01, 10.0,
-       "voxel of the label-preserving subset inserted into the map (m); auto: 0.8 m scaled by the scan (docs/config.md)",
+       "voxel of the label-preserving subset inserted into the map (m); auto: 0.8 m scaled by the scan "
+       "(docs/config.md)",
        SWICP_FIELD(odometry.map_voxel_size)},
       {"odometry", "registration_voxel_size", 0.01, 20.0,
        "voxel of the coarser subset that is registered (m); >= map_voxel_size; auto: 1.5 m scaled by the scan",
@@ -69,13 +70,14 @@ const std::vector<Binding>& bindings() {
        "while the velocity is unknown (first frame, map reset) ICP also starts from forward offsets up to this "
        "speed x scan period, keeping the best point-to-point fit (m/s; 0 = off)",
        SWICP_FIELD(odometry.startup_max_speed)},
-      {"odometry", "startup_step", 0.05, 10.0, "spacing of the startup offsets (m)", SWICP_FIELD(odometry.startup_step)},
+      {"odometry", "startup_step", 0.05, 10.0, "spacing of the startup offsets (m)",
+       SWICP_FIELD(odometry.startup_step)},
       {"odometry", "recovery", 0, 1,
        "a poorly supported registration is retried from other hypotheses (zero motion, scaled prediction, "
        "rotations about each axis) and the best-fitting one kept",
        SWICP_FIELD(odometry.recovery)},
-      {"odometry", "recovery_max_rotation", 0.0, 180.0, "largest rotation hypothesis about each axis (degrees; 0 = none)",
-       SWICP_FIELD(odometry.recovery_max_rotation)},
+      {"odometry", "recovery_max_rotation", 0.0, 180.0,
+       "largest rotation hypothesis about each axis (degrees; 0 = none)", SWICP_FIELD(odometry.recovery_max_rotation)},
       {"odometry", "recovery_rotation_step", 1.0, 180.0, "spacing of the rotation hypotheses (degrees)",
        SWICP_FIELD(odometry.recovery_rotation_step)},
       {"odometry", "min_points", 6, 1e7, "registration subsets smaller than this fall back to the prediction",
@@ -149,8 +151,8 @@ std::string rangeText(const Binding& b) {
 }
 
 std::string where(const IniDocument& doc, const IniEntry& entry, const std::string& section) {
-  const std::string place = entry.line == 0 ? doc.path().string() + " (override)"
-                                            : doc.path().string() + ":" + std::to_string(entry.line);
+  const std::string place =
+      entry.line == 0 ? doc.path().string() + " (override)" : doc.path().string() + ":" + std::to_string(entry.line);
   return place + ": " + section + "." + entry.key;
 }
 
@@ -194,9 +196,8 @@ std::vector<std::string> keysOf(const std::string& section) {
 void parseSection(const IniDocument& doc, const IniSection& section, OdometryConfig& config) {
   const std::vector<std::string> known = keysOf(section.name);
   for (const auto& entry : section.entries) {
-    const auto it = std::find_if(bindings().begin(), bindings().end(), [&](const Binding& b) {
-      return section.name == b.section && entry.key == b.key;
-    });
+    const auto it = std::find_if(bindings().begin(), bindings().end(),
+                                 [&](const Binding& b) { return section.name == b.section && entry.key == b.key; });
     const std::string place = where(doc, entry, section.name);
     if (it == bindings().end()) {
       const std::string guess = closestMatch(entry.key, known);
@@ -211,8 +212,8 @@ void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
   if (std::find(known.begin(), known.end(), section.name) != known.end()) return;
   if (section.name.rfind("stage.", 0) == 0) return;
   const std::string guess = closestMatch(section.name, {"dataset", "odometry", "map", "registration", "pipeline"});
-  const std::string place =
-      section.line == 0 ? doc.path().string() + " (override)" : doc.path().string() + ":" + std::to_string(section.line);
+  const std::string place = section.line == 0 ? doc.path().string() + " (override)"
+                                              : doc.path().string() + ":" + std::to_string(section.line);
   throw Error(place + ": unknown section [" + section.name + "]" +
               (guess.empty() ? "" : " (did you mean [" + guess + "]?)"));
 }
@@ -224,7 +225,8 @@ void checkConsistency(const IniDocument& doc, const OdometryConfig& c) {
   if (o.registration_voxel_size && o.map_voxel_size && *o.registration_voxel_size < *o.map_voxel_size) {
     bad("odometry.registration_voxel_size must be >= odometry.map_voxel_size");
   }
-  if (c.odometry.min_threshold > c.odometry.max_threshold) bad("odometry.min_threshold must be <= odometry.max_threshold");
+  if (c.odometry.min_threshold > c.odometry.max_threshold)
+    bad("odometry.min_threshold must be <= odometry.max_threshold");
 }
 
 }  // namespace
@@ -261,7 +263,8 @@ const std::vector<ConfigKey>& configKeys() {
       out.push_back({"map", k.name, k.default_value, "see map module", k.description});
     }
     for (const auto& b : bindings()) {
-      if (std::string(b.section) == "registration") out.push_back({b.section, b.key, defaultText(b), rangeText(b), b.doc});
+      if (std::string(b.section) == "registration")
+        out.push_back({b.section, b.key, defaultText(b), rangeText(b), b.doc});
     }
     return out;
   }();

@@ -10,17 +10,28 @@ namespace swicp::odometry {
 
 std::string_view fallbackReasonName(FallbackReason reason) {
   switch (reason) {
-    case FallbackReason::none: return "";
-    case FallbackReason::too_few_points: return "too_few_points";
-    case FallbackReason::too_few_correspondences: return "too_few_correspondences";
-    case FallbackReason::low_inlier_ratio: return "low_inlier_ratio";
-    case FallbackReason::not_converged: return "not_converged";
-    case FallbackReason::degenerate: return "degenerate";
-    case FallbackReason::implausible_update: return "implausible_update";
-    case FallbackReason::unlike_recent_frames: return "unlike_recent_frames";
-    case FallbackReason::non_finite: return "non_finite";
-    case FallbackReason::weight_error: return "weight_error";
-    case FallbackReason::registration_error: return "registration_error";
+    case FallbackReason::none:
+      return "";
+    case FallbackReason::too_few_points:
+      return "too_few_points";
+    case FallbackReason::too_few_correspondences:
+      return "too_few_correspondences";
+    case FallbackReason::low_inlier_ratio:
+      return "low_inlier_ratio";
+    case FallbackReason::not_converged:
+      return "not_converged";
+    case FallbackReason::degenerate:
+      return "degenerate";
+    case FallbackReason::implausible_update:
+      return "implausible_update";
+    case FallbackReason::unlike_recent_frames:
+      return "unlike_recent_frames";
+    case FallbackReason::non_finite:
+      return "non_finite";
+    case FallbackReason::weight_error:
+      return "weight_error";
+    case FallbackReason::registration_error:
+      return "registration_error";
   }
   return "unknown";
 }
@@ -30,7 +41,8 @@ void FramesCsvWriter::open(const std::filesystem::path& file) {
   std::ostringstream header;
   header << "frame,points_in,points_used,correspondences,iterations";
   for (const auto name : kCategoryNames) header << ",weight_" << name;
-  header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,recovered,hypothesis";
+  header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,"
+            "recovered,hypothesis";
   out_.append(header.str());
 }
 
@@ -42,9 +54,9 @@ void FramesCsvWriter::append(const FrameResult& r) {
   for (const double mass : r.category_weight_mass) row << ',' << finite(mass);
   row << ',' << std::fixed << std::setprecision(3) << finite(r.runtime_ms) << std::defaultfloat << ','
       << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
-      << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ','
-      << finite(r.rms_residual) << ',' << finite(r.eigen_ratio) << ',' << std::fixed << std::setprecision(3)
-      << finite(r.cpu_ms) << ',' << (r.recovered ? 1 : 0) << ',' << r.hypothesis;
+      << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ',' << finite(r.rms_residual)
+      << ',' << finite(r.eigen_ratio) << ',' << std::fixed << std::setprecision(3) << finite(r.cpu_ms) << ','
+      << (r.recovered ? 1 : 0) << ',' << r.hypothesis;
   out_.append(row.str());  // whole rows only, even when the disk fills up
 }
 

@@ -42,7 +42,10 @@ void ConstantVelocityModel::update(const Eigen::Isometry3d& previous_pose, const
 
 AdaptiveThreshold::AdaptiveThreshold(double initial, double min_threshold, double max_threshold, double min_motion,
                                      double max_range)
-    : initial_(initial), min_threshold_(min_threshold), max_threshold_(max_threshold), min_motion_(min_motion),
+    : initial_(initial),
+      min_threshold_(min_threshold),
+      max_threshold_(max_threshold),
+      min_motion_(min_motion),
       max_range_(max_range) {}
 
 double AdaptiveThreshold::value() const {

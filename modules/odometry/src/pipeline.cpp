@@ -7,7 +7,6 @@
 #include <exception>
 #include <numbers>
 
-
 namespace swicp::odometry {
 
 namespace {
@@ -97,7 +96,8 @@ void OdometryPipeline::resolveScale(const Cloud& scan) {
   // An empty or tiny first scan says nothing about the scene: decide on the next one.
   if (scale.registration_points < static_cast<std::size_t>(o.min_points)) return;
   scale_ = scale;
-  threshold_ = AdaptiveThreshold(scale.initial_threshold, o.min_threshold, o.max_threshold, o.min_motion, rotationLever());
+  threshold_ =
+      AdaptiveThreshold(scale.initial_threshold, o.min_threshold, o.max_threshold, o.min_motion, rotationLever());
 }
 
 FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
@@ -165,7 +165,8 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
                                  : registerFrom(source, prediction, prediction, normalRun(), frame, result);
   if (o.recovery && poorlySupported(outcome, prediction, source.size(), result)) {
     const FrameResult primary_result = result;
-    outcome = searchHypotheses(source, prediction, hypotheses(prediction, false), outcome, primary_result, frame, result);
+    outcome =
+        searchHypotheses(source, prediction, hypotheses(prediction, false), outcome, primary_result, frame, result);
   }
   if (outcome.reason == FallbackReason::none) {
     // Consecutive frames overlap alike; a sudden collapse of the ratio is what a wrong-place scan shows.
@@ -269,8 +270,8 @@ FallbackReason OdometryPipeline::check(const Eigen::Isometry3d& registered, cons
   // velocity is unknown (the prediction is "standing still"), so they never apply then.
   const CorrectionSize correction = correctionSize(prediction.inverse() * registered);
   const bool too_far = o.max_correction_translation > 0.0 && correction.translation > o.max_correction_translation;
-  const bool too_turned = o.max_correction_rotation > 0.0 &&
-                          correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0;
+  const bool too_turned =
+      o.max_correction_rotation > 0.0 && correction.rotation > o.max_correction_rotation * std::numbers::pi / 180.0;
   if (velocity_known_ && (too_far || too_turned)) return FallbackReason::implausible_update;
   if (result.degenerate && o.degenerate_fallback) return FallbackReason::degenerate;
   return FallbackReason::none;

@@ -32,18 +32,18 @@ namespace {
 
 constexpr std::size_t kCoarsePoints = 800;  // subsample size of the coarse stage
 constexpr int kCoarseIterations = 10;
-constexpr std::size_t kRefined = 2;         // coarse results refined at full resolution
-constexpr double kClearlyBetter = 0.98;     // a hypothesis must fit 2 % better to replace the primary
+constexpr std::size_t kRefined = 2;          // coarse results refined at full resolution
+constexpr double kClearlyBetter = 0.98;      // a hypothesis must fit 2 % better to replace the primary
 constexpr double kRecoveryInlierDrop = 0.8;  // inlier ratio below this x its recent average: verify
 // The residual bounds are measured on the real recordings of ../shared/data: a glitch frame on the
 // hand-held Livox (placed 1.4 m sideways in a turn) shows 1.8x its recent rms, a frame bridged from the
 // wrong hypothesis across a 40 m keyframe gap 1.8x; on well-tracked frames the 95th percentile is
 // 1.0-1.26x (real and simulated hand-held, legged and car sequences).
-constexpr double kRecoveryResidualRise = 1.5;  // rms residual above this x its recent average: verify
+constexpr double kRecoveryResidualRise = 1.5;    // rms residual above this x its recent average: verify
 constexpr double kRecoveredResidualLimit = 1.5;  // a recovered result's rms above this x the average: rejected
 constexpr double kNoWorseResidual = 1.05;  // a hypothesis replacing a passing primary may not fit its inliers worse
-constexpr double kObservedRadius = 3.0;     // in misfit caps: farther from every map point = unobserved
-constexpr double kMinObserved = 0.1;        // a hypothesis must put this fraction of the scan on the map
+constexpr double kObservedRadius = 3.0;    // in misfit caps: farther from every map point = unobserved
+constexpr double kMinObserved = 0.1;       // a hypothesis must put this fraction of the scan on the map
 
 Cloud strided(const Cloud& source, std::size_t target) {
   if (source.size() <= target) return source;
@@ -64,7 +64,8 @@ std::string signedNumber(double value) {
 
 }  // namespace
 
-double OdometryPipeline::misfit(const Cloud& source, const Eigen::Isometry3d& pose, double cap, double max_range) const {
+double OdometryPipeline::misfit(const Cloud& source, const Eigen::Isometry3d& pose, double cap,
+                                double max_range) const {
   const Eigen::Isometry3f placed = pose.cast<float>();
   const auto radius = static_cast<float>(cap);
   const auto range_sq = static_cast<float>(max_range * max_range);
@@ -138,7 +139,8 @@ std::vector<OdometryPipeline::Hypothesis> OdometryPipeline::hypotheses(const Eig
                      pose_ * scaledMotion(motion, factor)});
     }
     // The last motion as it was, when the time rescaling changed it (a long or short gap).
-    if (!velocity_.lastMotion().isApprox(motion, 1e-9)) out.push_back({"per_frame_motion", pose_ * velocity_.lastMotion()});
+    if (!velocity_.lastMotion().isApprox(motion, 1e-9))
+      out.push_back({"per_frame_motion", pose_ * velocity_.lastMotion()});
   }
   const std::array<std::pair<const char*, Eigen::Vector3d>, 3> axes = {
       {{"yaw", Eigen::Vector3d::UnitZ()}, {"pitch", Eigen::Vector3d::UnitY()}, {"roll", Eigen::Vector3d::UnitX()}}};
@@ -159,12 +161,9 @@ std::vector<OdometryPipeline::Hypothesis> OdometryPipeline::hypotheses(const Eig
   return out;
 }
 
-OdometryPipeline::Registration OdometryPipeline::searchHypotheses(const Cloud& source,
-                                                                  const Eigen::Isometry3d& prediction,
-                                                                  const std::vector<Hypothesis>& candidates,
-                                                                  const Registration& primary,
-                                                                  const FrameResult& primary_result, std::size_t frame,
-                                                                  FrameResult& result) {
+OdometryPipeline::Registration OdometryPipeline::searchHypotheses(
+    const Cloud& source, const Eigen::Isometry3d& prediction, const std::vector<Hypothesis>& candidates,
+    const Registration& primary, const FrameResult& primary_result, std::size_t frame, FrameResult& result) {
   const auto& o = config_.odometry;
   const double cap = misfitCap();
   const Cloud coarse_source = strided(source, kCoarsePoints);
@@ -220,7 +219,8 @@ OdometryPipeline::Registration OdometryPipeline::searchHypotheses(const Cloud& s
       result.rms_residual > kRecoveredResidualLimit * rms_average_) {
     best.reason = FallbackReason::unlike_recent_frames;
     best.pose = prediction;
-    result.detail = "recovery: best hypothesis (" + best.hypothesis + ") leaves an rms residual far above recent frames";
+    result.detail =
+        "recovery: best hypothesis (" + best.hypothesis + ") leaves an rms residual far above recent frames";
   }
   return best;
 }

@@ -44,8 +44,8 @@ IniDocument loadConfig(const RunOptions& options, const io::Sequence& sequence, 
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
-  const auto index = static_cast<std::size_t>(std::clamp(q * static_cast<double>(values.size() - 1) + 0.5, 0.0,
-                                                         static_cast<double>(values.size() - 1)));
+  const auto index = static_cast<std::size_t>(
+      std::clamp(q * static_cast<double>(values.size() - 1) + 0.5, 0.0, static_cast<double>(values.size() - 1)));
   return values[index];
 }
 

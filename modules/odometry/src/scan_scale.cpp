@@ -8,7 +8,7 @@ namespace swicp::odometry {
 
 namespace {
 
-constexpr double kMinVoxel = 0.05;      // m; finer costs more than the sensors' own noise buys
+constexpr double kMinVoxel = 0.05;            // m; finer costs more than the sensors' own noise buys
 constexpr std::size_t kRangeSamples = 20000;  // a percentile needs no more
 
 /// 90th percentile of the ranges inside [min_range, max_range] (0 when none), from at most
@@ -28,7 +28,8 @@ double rangePercentile90(const Cloud& scan, double min_range, double max_range) 
   return *nth;
 }
 
-std::size_t registrationPoints(const Cloud& scan, const OdometrySettings& o, double map_voxel, double registration_voxel) {
+std::size_t registrationPoints(const Cloud& scan, const OdometrySettings& o, double map_voxel,
+                               double registration_voxel) {
   return voxelDownsample(cropAndDownsample(scan, o.min_range, o.max_range, map_voxel), registration_voxel).size();
 }
 
@@ -62,8 +63,7 @@ ScanScale chooseScanScale(const Cloud& scan, const OdometrySettings& o) {
   scale.range_p90 = rangePercentile90(scan, o.min_range, o.max_range);
   const double s = scale.range_p90 > 0.0 ? std::min(1.0, scale.range_p90 / o.auto_reference_range) : 1.0;
   scale.map_voxel = o.map_voxel_size.value_or(std::max(kMinVoxel, kCarMapVoxel * s));
-  scale.registration_voxel =
-      o.registration_voxel_size.value_or(std::max(scale.map_voxel, kCarRegistrationVoxel * s));
+  scale.registration_voxel = o.registration_voxel_size.value_or(std::max(scale.map_voxel, kCarRegistrationVoxel * s));
   scale.initial_threshold = o.initial_threshold.value_or(std::max(0.05, kCarInitialThreshold * s));
   scale.registration_points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
   if (!o.registration_voxel_size) refineUntilEnoughPoints(scale, scan, o);

@@ -11,7 +11,8 @@
 // when the types differ; it stays empty: determineReciprocalCorrespondences builds a typed tree itself.
 
 template <>
-pcl::registration::CorrespondenceEstimationBase<swicp::ScanPoint, swicp::MapPoint, float>::CorrespondenceEstimationBase()
+pcl::registration::CorrespondenceEstimationBase<swicp::ScanPoint, swicp::MapPoint,
+                                                float>::CorrespondenceEstimationBase()
     : corr_name_("CorrespondenceEstimationBase"),
       tree_(new pcl::search::KdTree<swicp::MapPoint>),
       tree_reciprocal_(),
@@ -89,7 +90,7 @@ bool MapCorrespondenceEstimation<PointSource>::prepareTarget() {
 
 template <typename PointSource>
 int MapCorrespondenceEstimation<PointSource>::nearest(const Eigen::Vector3f& query, float max_distance,
-                                                     float* sq_distance) const {
+                                                      float* sq_distance) const {
   if (map_) return map_->nearest(query, max_distance, sq_distance);
   pcl::Indices index(1);
   std::vector<float> sq(1);
@@ -101,8 +102,8 @@ int MapCorrespondenceEstimation<PointSource>::nearest(const Eigen::Vector3f& que
 
 template <typename PointSource>
 void MapCorrespondenceEstimation<PointSource>::queryAll(const Vector3fVector& queries, float max_distance,
-                                                       std::vector<int>& match,
-                                                       std::vector<float>& sq_distance) const {
+                                                        std::vector<int>& match,
+                                                        std::vector<float>& sq_distance) const {
   match.assign(queries.size(), -1);
   sq_distance.assign(queries.size(), 0.0F);
   const float max_sq = max_distance * max_distance;
@@ -124,7 +125,7 @@ void MapCorrespondenceEstimation<PointSource>::queryAll(const Vector3fVector& qu
 
 template <typename PointSource>
 bool MapCorrespondenceEstimation<PointSource>::matchPoints(const Vector3fVector& queries, double max_distance,
-                                                          pcl::Correspondences& correspondences) {
+                                                           pcl::Correspondences& correspondences) {
   correspondences.clear();
   if (!prepareTarget()) return false;
   std::vector<int> match;
@@ -139,7 +140,7 @@ bool MapCorrespondenceEstimation<PointSource>::matchPoints(const Vector3fVector&
 
 template <typename PointSource>
 void MapCorrespondenceEstimation<PointSource>::determineCorrespondences(pcl::Correspondences& correspondences,
-                                                                       double max_distance) {
+                                                                        double max_distance) {
   correspondences.clear();
   if (!prepareTarget() || !pcl::PCLBase<PointSource>::initCompute()) return;
   const auto& indices = *this->indices_;
@@ -155,8 +156,8 @@ void MapCorrespondenceEstimation<PointSource>::determineCorrespondences(pcl::Cor
 }
 
 template <typename PointSource>
-void MapCorrespondenceEstimation<PointSource>::determineReciprocalCorrespondences(
-    pcl::Correspondences& correspondences, double max_distance) {
+void MapCorrespondenceEstimation<PointSource>::determineReciprocalCorrespondences(pcl::Correspondences& correspondences,
+                                                                                  double max_distance) {
   pcl::Correspondences forward;
   determineCorrespondences(forward, max_distance);
   correspondences.clear();
@@ -179,8 +180,7 @@ void MapCorrespondenceEstimation<PointSource>::determineReciprocalCorrespondence
 }
 
 template <typename PointSource>
-typename MapCorrespondenceEstimation<PointSource>::Base::Ptr MapCorrespondenceEstimation<PointSource>::clone()
-    const {
+typename MapCorrespondenceEstimation<PointSource>::Base::Ptr MapCorrespondenceEstimation<PointSource>::clone() const {
   return std::make_shared<MapCorrespondenceEstimation>(*this);
 }
 

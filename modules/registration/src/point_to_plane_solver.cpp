@@ -121,7 +121,6 @@ Eigen::Isometry3d stepTransform(const Vector6d& x, const Eigen::Vector3d& c, dou
 
 }  // namespace
 
-
 PointToPlaneSolution solvePointToPlane(const PointToPlaneTerms& input, const PointToPlaneSolverOptions& options) {
   PointToPlaneSolution out;
   const std::vector<Term> terms = usableTerms(input);

@@ -12,25 +12,24 @@
 
 // Registration::initCompute as PCL writes it, minus handing the source KD-tree to the correspondence
 // estimator (whose setter is typed for the target in PCL 1.13, so the original does not compile).
-#define SWICP_REGISTRATION_FIXES(SOURCE)                                                                   \
-  template <>                                                                                              \
-  bool pcl::Registration<SOURCE, swicp::MapPoint, float>::initCompute() {                                 \
-    if (!target_) {                                                                                        \
-      PCL_ERROR("[pcl::registration::%s::compute] No input target dataset was given!\n",                 \
-                getClassName().c_str());                                                                   \
-      return false;                                                                                        \
-    }                                                                                                      \
-    if (target_cloud_updated_ && !force_no_recompute_) {                                                   \
-      tree_->setInputCloud(target_);                                                                       \
-      target_cloud_updated_ = false;                                                                       \
-    }                                                                                                      \
-    if (correspondence_estimation_) correspondence_estimation_->setSearchMethodTarget(tree_, force_no_recompute_); \
-    return PCLBase<SOURCE>::initCompute();                                                                 \
-  }                                                                                                        \
-  template <>                                                                                              \
-  double pcl::Registration<SOURCE, swicp::MapPoint, float>::getFitnessScore(double max_range) {           \
+#define SWICP_REGISTRATION_FIXES(SOURCE)                                                                               \
+  template <>                                                                                                          \
+  bool pcl::Registration<SOURCE, swicp::MapPoint, float>::initCompute() {                                              \
+    if (!target_) {                                                                                                    \
+      PCL_ERROR("[pcl::registration::%s::compute] No input target dataset was given!\n", getClassName().c_str());      \
+      return false;                                                                                                    \
+    }                                                                                                                  \
+    if (target_cloud_updated_ && !force_no_recompute_) {                                                               \
+      tree_->setInputCloud(target_);                                                                                   \
+      target_cloud_updated_ = false;                                                                                   \
+    }                                                                                                                  \
+    if (correspondence_estimation_) correspondence_estimation_->setSearchMethodTarget(tree_, force_no_recompute_);     \
+    return PCLBase<SOURCE>::initCompute();                                                                             \
+  }                                                                                                                    \
+  template <>                                                                                                          \
+  double pcl::Registration<SOURCE, swicp::MapPoint, float>::getFitnessScore(double max_range) {                        \
     if (auto* semantic = dynamic_cast<swicp::SemanticICP<SOURCE>*>(this)) return semantic->getFitnessScore(max_range); \
-    return swicp::detail::fitnessWithTree(*input_, *tree_, final_transformation_, max_range);             \
+    return swicp::detail::fitnessWithTree(*input_, *tree_, final_transformation_, max_range);                          \
   }
 
 namespace swicp {
@@ -325,7 +324,8 @@ double SemanticICP<PointSource>::getFitnessScore(double max_range) {
   typename Workspace::Vector3fVector queries;
   queries.reserve(this->input_->size());
   const Eigen::Matrix4f& T = this->final_transformation_;
-  for (const PointSource& p : *this->input_) queries.push_back((T * Eigen::Vector4f(p.x, p.y, p.z, 1.0F)).template head<3>());
+  for (const PointSource& p : *this->input_)
+    queries.push_back((T * Eigen::Vector4f(p.x, p.y, p.z, 1.0F)).template head<3>());
   double radius = std::sqrt(std::max(max_range, 0.0));
   if (correspondence_search_->targetMap()) radius = std::min(radius, this->corr_dist_threshold_);
   pcl::Correspondences matches;

@@ -46,7 +46,8 @@ void fitNormal(MapPoint& p, const pcl::PointCloud<MapPoint>& cloud, const pcl::I
   const Eigen::Vector3d n = eig.eigenvectors().col(0);
   const double total = ev.sum();
   if (!(total > 0.0) || !n.allFinite()) return clearNormal(p);
-  p.normal_x = static_cast<float>(n.x()), p.normal_y = static_cast<float>(n.y()), p.normal_z = static_cast<float>(n.z());
+  p.normal_x = static_cast<float>(n.x()), p.normal_y = static_cast<float>(n.y()),
+  p.normal_z = static_cast<float>(n.z());
   p.curvature = static_cast<float>(ev(0) / total);
   p.planarity = ev(1) > 0.0 ? static_cast<float>(1.0 - ev(0) / ev(1)) : 0.0F;
 }

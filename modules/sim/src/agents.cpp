@@ -23,7 +23,8 @@ std::vector<AgentPart> agentShape(AgentKind kind, Rng& rng) {
   switch (kind) {
     case AgentKind::car: {
       const float hl = u(1.9, 2.45), hw = u(0.85, 0.98), refl = paint(rng);
-      return {box(0, 0, 0.62F, hl, hw, 0.36F, refl), box(-0.25F * hl / 2, 0, 1.2F, 0.55F * hl, hw - 0.08F, u(0.22, 0.32), 0.12F),
+      return {box(0, 0, 0.62F, hl, hw, 0.36F, refl),
+              box(-0.25F * hl / 2, 0, 1.2F, 0.55F * hl, hw - 0.08F, u(0.22, 0.32), 0.12F),
               box(hl - 0.05F, 0, 0.55F, 0.06F, hw * 0.8F, 0.12F, 0.9F)};  // plate/lights: retro-reflective
     }
     case AgentKind::truck: {
@@ -31,8 +32,10 @@ std::vector<AgentPart> agentShape(AgentKind kind, Rng& rng) {
       return {box(hl + 0.8F, 0, 1.55F, 0.9F, 1.2F, 1.2F, refl), box(-0.2F, 0, 2.0F, hl, 1.25F, 1.55F, 0.35F),
               box(hl + 0.8F, 0, 0.55F, 0.9F, 1.1F, 0.3F, 0.2F)};
     }
-    case AgentKind::bus: return {box(0, 0, 1.75F, u(5.5, 6.2), 1.27F, 1.45F, paint(rng))};
-    case AgentKind::van: return {box(0, 0, 1.2F, u(2.4, 3.0), 1.0F, u(0.85, 1.1), paint(rng))};
+    case AgentKind::bus:
+      return {box(0, 0, 1.75F, u(5.5, 6.2), 1.27F, 1.45F, paint(rng))};
+    case AgentKind::van:
+      return {box(0, 0, 1.2F, u(2.4, 3.0), 1.0F, u(0.85, 1.1), paint(rng))};
     case AgentKind::cyclist:
       return {box(0, 0, 0.5F, 0.85F, 0.05F, 0.4F, 0.3F), box(-0.1F, 0, 1.25F, 0.22F, 0.2F, 0.35F, 0.25F),
               blob(0.05F, 0, 1.72F, 0.13F, 0.12F, 0.14F, 0.2F)};
@@ -41,7 +44,8 @@ std::vector<AgentPart> agentShape(AgentKind kind, Rng& rng) {
               blob(0, 0, 1.75F, 0.15F, 0.14F, 0.15F, 0.3F)};
     case AgentKind::person: {
       const float h = u(0.9, 1.05);
-      return {box(0, 0, 0.45F * h, 0.14F, 0.18F, 0.45F * h, 0.25F), box(0, 0, 1.2F * h, 0.13F, 0.24F, 0.32F * h, u(0.1, 0.5)),
+      return {box(0, 0, 0.45F * h, 0.14F, 0.18F, 0.45F * h, 0.25F),
+              box(0, 0, 1.2F * h, 0.13F, 0.24F, 0.32F * h, u(0.1, 0.5)),
               blob(0, 0, 1.65F * h, 0.11F, 0.1F, 0.12F, 0.2F)};
     }
     case AgentKind::offroad_vehicle:
@@ -80,8 +84,8 @@ bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double e
   if (t < a.t_begin || t > a.t_end) return false;
   const Road& road = roads.road(a.road);
   const double breathe = a.wobble * std::sin(2.0 * std::numbers::pi * t / a.wobble_period + a.phase);
-  const double s = a.motion == AgentMotion::follow_ego ? ego_s + a.s0 + breathe
-                                                        : a.s0 + a.direction * a.speed * t + breathe;
+  const double s =
+      a.motion == AgentMotion::follow_ego ? ego_s + a.s0 + breathe : a.s0 + a.direction * a.speed * t + breathe;
   if (s < 3.0 || s > road.path.length() - 3.0) return false;
   const PathSample ps = road.path.at(s);
   xy = road.path.offsetPoint(s, a.lateral);
@@ -90,8 +94,8 @@ bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double e
 }
 
 std::vector<Primitive> agentPrimitives(const std::vector<Agent>& agents, const RoadNetwork& roads,
-                                       const Terrain& terrain, double t, double ego_s,
-                                       const Eigen::Vector3d& sensor, double reach) {
+                                       const Terrain& terrain, double t, double ego_s, const Eigen::Vector3d& sensor,
+                                       double reach) {
   std::vector<Primitive> out;
   for (const auto& a : agents) {
     Eigen::Vector2d xy;

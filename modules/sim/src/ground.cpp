@@ -16,8 +16,7 @@ double smoothstep(double e0, double e1, double x) {
   return t * t * (3.0 - 2.0 * t);
 }
 // SemanticKITTI ground ids
-constexpr std::uint16_t kRoad = 40, kParking = 44, kSidewalk = 48, kOtherGround = 49, kLaneMarking = 60,
-                        kTerrain = 72;
+constexpr std::uint16_t kRoad = 40, kParking = 44, kSidewalk = 48, kOtherGround = 49, kLaneMarking = 60, kTerrain = 72;
 // RELLIS-3D ground ids
 constexpr std::uint16_t kDirt = 1, kGrass = 3, kPuddle = 31, kMud = 33, kRubble = 34;
 }  // namespace
@@ -33,9 +32,12 @@ double LayoutGround::hash01(double x, double y, std::uint64_t salt) const {
 double LayoutGround::base(double x, double y, const RoadQuery& q) const {
   if (recorded_) return q.road >= 0 ? q.z : 0.0;
   switch (style_) {
-    case GroundStyle::urban: return 2.5 * fractalNoise(x, y, 450.0, 2, seed_ ^ 0x11);
-    case GroundStyle::highway: return 6.0 * fractalNoise(x, y, 1600.0, 2, seed_ ^ 0x12);
-    case GroundStyle::offroad: return 7.0 * fractalNoise(x, y, 220.0, 3, seed_ ^ 0x13);
+    case GroundStyle::urban:
+      return 2.5 * fractalNoise(x, y, 450.0, 2, seed_ ^ 0x11);
+    case GroundStyle::highway:
+      return 6.0 * fractalNoise(x, y, 1600.0, 2, seed_ ^ 0x12);
+    case GroundStyle::offroad:
+      return 7.0 * fractalNoise(x, y, 220.0, 3, seed_ ^ 0x13);
   }
   return 0.0;
 }
@@ -218,9 +220,15 @@ LayoutGround::Surface LayoutGround::evaluate(double x, double y, const RoadQuery
   const double b = base(x, y, q);
   Surface s;
   switch (style_) {
-    case GroundStyle::urban: s = urban(x, y, q, b, detail); break;
-    case GroundStyle::highway: s = highway(x, y, q, b, detail); break;
-    case GroundStyle::offroad: s = offroad(x, y, q, b, detail); break;
+    case GroundStyle::urban:
+      s = urban(x, y, q, b, detail);
+      break;
+    case GroundStyle::highway:
+      s = highway(x, y, q, b, detail);
+      break;
+    case GroundStyle::offroad:
+      s = offroad(x, y, q, b, detail);
+      break;
   }
   applyZone(x, y, b, detail, s);
   return s;

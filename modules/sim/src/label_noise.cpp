@@ -12,16 +12,17 @@ namespace swicp::sim {
 
 namespace {
 
-const std::vector<std::string> kModelKeys = {"ontology",     "blob_size",    "blob_fraction", "persistence",
-                                             "confident_margin", "wrong_margin", "margin_sigma", "margin_per_m"};
+const std::vector<std::string> kModelKeys = {"ontology",         "blob_size",    "blob_fraction", "persistence",
+                                             "confident_margin", "wrong_margin", "margin_sigma",  "margin_per_m"};
 
 const ClassInfo& classNamed(const LabelMap& labels, const std::string& name, const std::filesystem::path& file,
                             std::size_t line) {
   const ClassInfo* info = labels.byName(name);
   if (info == nullptr) {
     const std::string hint = labels.closestClassName(name);
-    failAtLine(file, line, "unknown " + labels.ontology() + " class '" + name + "'" +
-                               (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
+    failAtLine(file, line,
+               "unknown " + labels.ontology() + " class '" + name + "'" +
+                   (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
   }
   return *info;
 }
@@ -49,7 +50,8 @@ ConfusionModel ConfusionModel::load(const std::filesystem::path& file, const Lab
         const std::string where = file.string() + ":" + std::to_string(e.line) + ": " + e.key;
         if (e.key == "ontology") {
           if (e.value != labels.ontology())
-            failAtLine(file, e.line, "ontology '" + e.value + "' does not match the scenario's '" + labels.ontology() + "'");
+            failAtLine(file, e.line,
+                       "ontology '" + e.value + "' does not match the scenario's '" + labels.ontology() + "'");
           continue;
         }
         if (e.key == "persistence") {
@@ -58,12 +60,18 @@ ConfusionModel ConfusionModel::load(const std::filesystem::path& file, const Lab
           continue;
         }
         const double v = parseFiniteDouble(e.value, where);
-        if (e.key == "blob_size") model.blob_size = v;
-        else if (e.key == "blob_fraction") model.blob_fraction = probability(v, e.key, file, e.line);
-        else if (e.key == "confident_margin") model.confident_margin = v;
-        else if (e.key == "wrong_margin") model.wrong_margin = v;
-        else if (e.key == "margin_sigma") model.margin_sigma = v;
-        else if (e.key == "margin_per_m") model.margin_per_m = v;
+        if (e.key == "blob_size")
+          model.blob_size = v;
+        else if (e.key == "blob_fraction")
+          model.blob_fraction = probability(v, e.key, file, e.line);
+        else if (e.key == "confident_margin")
+          model.confident_margin = v;
+        else if (e.key == "wrong_margin")
+          model.wrong_margin = v;
+        else if (e.key == "margin_sigma")
+          model.margin_sigma = v;
+        else if (e.key == "margin_per_m")
+          model.margin_per_m = v;
         if (e.key == "blob_size" && v <= 0.0) failAtLine(file, e.line, "blob_size must be > 0");
       }
       continue;
@@ -75,12 +83,13 @@ ConfusionModel ConfusionModel::load(const std::filesystem::path& file, const Lab
     for (const auto& e : section.entries) {
       const ClassInfo& to = classNamed(labels, e.key, file, e.line);
       if (to.id == from.id) failAtLine(file, e.line, "a class cannot be confused with itself");
-      const double p = probability(parseFiniteDouble(e.value, file.string() + ":" + std::to_string(e.line)), e.key, file,
-                                   e.line);
+      const double p =
+          probability(parseFiniteDouble(e.value, file.string() + ":" + std::to_string(e.line)), e.key, file, e.line);
       row.targets.emplace_back(static_cast<std::uint16_t>(to.id), p);
       row.total += p;
     }
-    if (row.total > 1.0) failAtLine(file, section.line, "confusion probabilities of '" + from.name + "' sum to more than 1");
+    if (row.total > 1.0)
+      failAtLine(file, section.line, "confusion probabilities of '" + from.name + "' sum to more than 1");
     model.rows_[static_cast<std::uint16_t>(from.id)] = row;
   }
   return model;

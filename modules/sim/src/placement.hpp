@@ -22,8 +22,8 @@ inline Primitive& addBox(Builder& b, std::uint16_t label, const Eigen::Vector2d&
   return b.statics.back();
 }
 
-inline Primitive& addCylinder(Builder& b, std::uint16_t label, const Eigen::Vector2d& xy, double z_bottom, double radius,
-                              double height, double refl) {
+inline Primitive& addCylinder(Builder& b, std::uint16_t label, const Eigen::Vector2d& xy, double z_bottom,
+                              double radius, double height, double refl) {
   Primitive p;
   p.shape = Shape::cylinder;
   p.label = label;
@@ -88,10 +88,12 @@ inline void addRun(Builder& b, int road, double s0, double s1, double lateral, d
 }
 
 /// True when a yaw-oriented footprint (centre, half sizes) keeps `margin` metres from every road edge.
-inline bool footprintClear(const Builder& b, const Eigen::Vector2d& c, double yaw, double hx, double hy, double margin) {
+inline bool footprintClear(const Builder& b, const Eigen::Vector2d& c, double yaw, double hx, double hy,
+                           double margin) {
   const Eigen::Vector2d f(std::cos(yaw), std::sin(yaw));
   const Eigen::Vector2d l(-f.y(), f.x());
-  const Eigen::Vector2d pts[5] = {c, c + hx * f + hy * l, c + hx * f - hy * l, c - hx * f + hy * l, c - hx * f - hy * l};
+  const Eigen::Vector2d pts[5] = {c, c + hx * f + hy * l, c + hx * f - hy * l, c - hx * f + hy * l,
+                                  c - hx * f - hy * l};
   for (const auto& p : pts)
     if (b.scene.roads.clearance(p.x(), p.y()) < margin) return false;
   return true;

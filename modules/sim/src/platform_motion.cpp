@@ -141,7 +141,8 @@ std::vector<double> lookAroundYaw(const std::vector<double>& base_yaw, double dt
       double peak = 0.0;
       for (std::size_t k = std::max<std::size_t>(k0, 1); k <= k1; ++k) {
         const double rate = (base_yaw[k] - base_yaw[k - 1] + turn.at(dt * static_cast<double>(k)) -
-                             turn.at(dt * static_cast<double>(k - 1))) / dt;
+                             turn.at(dt * static_cast<double>(k - 1))) /
+                            dt;
         peak = std::max(peak, std::fabs(rate));
       }
       if (peak <= kMaxYawRate) break;
@@ -199,9 +200,12 @@ Platform parsePlatform(std::string_view name) {
 
 std::string platformName(Platform platform) {
   switch (platform) {
-    case Platform::car: return "car";
-    case Platform::handheld: return "handheld";
-    case Platform::legged: return "legged";
+    case Platform::car:
+      return "car";
+    case Platform::handheld:
+      return "handheld";
+    case Platform::legged:
+      return "legged";
   }
   return "car";
 }
@@ -294,8 +298,8 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
   }
   std::vector<double> base_yaw(count);
   for (std::size_t k = 0; k < count; ++k) base_yaw[k] = heading[k] + wobble[k];
-  const std::vector<double> look = platform == Platform::handheld ? lookAroundYaw(base_yaw, dt, rng)
-                                                                  : std::vector<double>(count, 0.0);
+  const std::vector<double> look =
+      platform == Platform::handheld ? lookAroundYaw(base_yaw, dt, rng) : std::vector<double>(count, 0.0);
   // Legged: the body attitude from the feet, averaged over half a second as the legs step over a
   // puddle's edge or a rut one foot at a time.
   std::vector<double> slope_pitch(count, 0.0);
@@ -320,9 +324,10 @@ EgoMotion carriedMotion(Platform platform, const WalkLine& line, double s_start,
     // The body sways sideways once per stride (two steps); the sensor bobs and pitches once per step.
     const Eigen::Vector2d xy = ps.position + g.lateral_sway * gait[k] * std::sin(0.5 * phase + phase_roll) * left;
     double pitch = g.pitch_sway * gait[k] * std::sin(phase);
-    double roll = g.roll_sway * gait[k] * (platform == Platform::handheld
-                                               ? 0.6 * std::sin(phase + phase_roll) + 0.4 * std::sin(0.5 * phase + phase_roll)
-                                               : std::sin(phase + phase_roll));
+    double roll =
+        g.roll_sway * gait[k] *
+        (platform == Platform::handheld ? 0.6 * std::sin(phase + phase_roll) + 0.4 * std::sin(0.5 * phase + phase_roll)
+                                        : std::sin(phase + phase_roll));
     const double drift = platform == Platform::handheld ? 1.0 * kDeg : 0.3 * kDeg;
     pitch += drift * slowDrift(t, 3.0, drift_seed);
     roll += drift * slowDrift(t, 4.0, drift_seed ^ 0x5);

@@ -53,7 +53,8 @@ double footprintDistance(const Primitive& prim, const Eigen::Vector2d& p) {
       const double ly = -prim.sin_yaw * dx + prim.cos_yaw * dy;
       return std::hypot(std::max(std::fabs(lx) - prim.half.x(), 0.0), std::max(std::fabs(ly) - prim.half.y(), 0.0));
     }
-    case Shape::cylinder: return std::max(0.0, std::hypot(dx, dy) - prim.half.x());
+    case Shape::cylinder:
+      return std::max(0.0, std::hypot(dx, dy) - prim.half.x());
     case Shape::ellipsoid: {
       // q * ellipse contains ellipse + disc((q - 1) * smaller radius): a conservative distance.
       const double q = std::hypot(dx / prim.half.x(), dy / prim.half.y());
@@ -115,8 +116,8 @@ void clearStatics(Builder& b, const std::vector<TrackPoint>& track, double clear
   for (std::size_t i = 0; i < b.statics.size(); ++i) {
     if (remove[i] != 0) continue;
     const Primitive& p = b.statics[i];
-    const bool same_instance =
-        p.instance != 0 && std::find(removed_instances.begin(), removed_instances.end(), p.instance) != removed_instances.end();
+    const bool same_instance = p.instance != 0 && std::find(removed_instances.begin(), removed_instances.end(),
+                                                            p.instance) != removed_instances.end();
     const bool stacked = std::any_of(removed_centres.begin(), removed_centres.end(), [&](const Eigen::Vector2f& c) {
       return (c - p.center.head<2>()).squaredNorm() < 1.0F;
     });
@@ -166,8 +167,8 @@ void carriedEgo(Builder& b, double duration) {
   Scene& sc = b.scene;
   const WalkLine line = offsetWalkLine(sc.roads.road(0).path, walkLateral(sc));
   const LayoutGround& ground = *sc.ground;
-  sc.ego = carriedMotion(sc.platform, line, 30.0, duration,
-                         [&ground](double x, double y) { return ground.surfaceHeight(x, y); }, sc.seed);
+  sc.ego = carriedMotion(
+      sc.platform, line, 30.0, duration, [&ground](double x, double y) { return ground.surfaceHeight(x, y); }, sc.seed);
   sc.sensor.mount_height = static_cast<float>(gaitParameters(sc.platform, sc.seed).mount_height);
   // The carrier's own body below the sensor hides rays as the car's roof does.
   if (sc.platform == Platform::handheld) {

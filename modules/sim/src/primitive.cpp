@@ -13,9 +13,12 @@ void Primitive::setYaw(float yaw) {
 
 float Primitive::boundingRadius() const {
   switch (shape) {
-    case Shape::box: return std::hypot(half.x(), half.y());
-    case Shape::cylinder: return half.x();
-    case Shape::ellipsoid: return std::max(half.x(), half.y());
+    case Shape::box:
+      return std::hypot(half.x(), half.y());
+    case Shape::cylinder:
+      return half.x();
+    case Shape::ellipsoid:
+      return std::max(half.x(), half.y());
   }
   return 0.0F;
 }
@@ -66,8 +69,8 @@ bool intersectBox(const Primitive& p, const Eigen::Vector3f& c, const Eigen::Vec
   return true;
 }
 
-bool intersectCylinder(const Primitive& p, const Eigen::Vector3f& c, const Eigen::Vector3f& o,
-                       const Eigen::Vector3f& d, Interval& out) {
+bool intersectCylinder(const Primitive& p, const Eigen::Vector3f& c, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                       Interval& out) {
   const float r = p.half.x();
   const float ox = o.x() - c.x();
   const float oy = o.y() - c.y();
@@ -136,9 +139,12 @@ bool intersectEllipsoid(const Primitive& p, const Eigen::Vector3f& c, const Eige
 bool intersect(const Primitive& p, const Eigen::Vector3f& center, const Eigen::Vector3f& origin,
                const Eigen::Vector3f& dir, Interval& out) {
   switch (p.shape) {
-    case Shape::box: return intersectBox(p, center, origin, dir, out);
-    case Shape::cylinder: return intersectCylinder(p, center, origin, dir, out);
-    case Shape::ellipsoid: return intersectEllipsoid(p, center, origin, dir, out);
+    case Shape::box:
+      return intersectBox(p, center, origin, dir, out);
+    case Shape::cylinder:
+      return intersectCylinder(p, center, origin, dir, out);
+    case Shape::ellipsoid:
+      return intersectEllipsoid(p, center, origin, dir, out);
   }
   return false;
 }

@@ -21,19 +21,19 @@ using Colour = std::array<std::uint8_t, 3>;
 
 const std::map<std::uint32_t, Colour>& kittiColours() {
   static const std::map<std::uint32_t, Colour> c = {
-      {0, {0, 0, 0}},       {1, {255, 0, 0}},     {10, {100, 150, 245}}, {11, {100, 230, 245}}, {13, {100, 80, 250}},
-      {15, {30, 60, 150}},  {18, {80, 30, 180}},  {20, {0, 0, 255}},     {30, {255, 30, 30}},   {40, {255, 0, 255}},
-      {44, {255, 150, 255}}, {48, {75, 0, 75}},   {49, {175, 0, 75}},    {50, {255, 200, 0}},   {51, {255, 120, 50}},
-      {52, {255, 150, 0}},  {60, {150, 255, 170}}, {70, {0, 175, 0}},    {71, {135, 60, 0}},    {72, {150, 240, 80}},
-      {80, {255, 240, 150}}, {81, {255, 0, 0}},   {99, {50, 255, 255}},  {252, {245, 150, 100}}, {253, {255, 0, 100}},
-      {254, {255, 30, 30}}, {255, {150, 30, 90}}, {257, {250, 80, 100}}, {258, {180, 30, 80}},  {259, {255, 0, 0}}};
+      {0, {0, 0, 0}},        {1, {255, 0, 0}},      {10, {100, 150, 245}}, {11, {100, 230, 245}},  {13, {100, 80, 250}},
+      {15, {30, 60, 150}},   {18, {80, 30, 180}},   {20, {0, 0, 255}},     {30, {255, 30, 30}},    {40, {255, 0, 255}},
+      {44, {255, 150, 255}}, {48, {75, 0, 75}},     {49, {175, 0, 75}},    {50, {255, 200, 0}},    {51, {255, 120, 50}},
+      {52, {255, 150, 0}},   {60, {150, 255, 170}}, {70, {0, 175, 0}},     {71, {135, 60, 0}},     {72, {150, 240, 80}},
+      {80, {255, 240, 150}}, {81, {255, 0, 0}},     {99, {50, 255, 255}},  {252, {245, 150, 100}}, {253, {255, 0, 100}},
+      {254, {255, 30, 30}},  {255, {150, 30, 90}},  {257, {250, 80, 100}}, {258, {180, 30, 80}},   {259, {255, 0, 0}}};
   return c;
 }
 
 const std::map<std::uint32_t, Colour>& rellisColours() {
   static const std::map<std::uint32_t, Colour> c = {
-      {0, {0, 0, 0}},        {1, {108, 64, 20}},   {3, {0, 102, 0}},     {4, {0, 255, 0}},     {5, {0, 153, 153}},
-      {6, {0, 128, 255}},    {7, {0, 0, 255}},     {8, {255, 255, 0}},   {9, {255, 0, 127}},   {10, {64, 64, 64}},
+      {0, {0, 0, 0}},        {1, {108, 64, 20}},   {3, {0, 102, 0}},      {4, {0, 255, 0}},    {5, {0, 153, 153}},
+      {6, {0, 128, 255}},    {7, {0, 0, 255}},     {8, {255, 255, 0}},    {9, {255, 0, 127}},  {10, {64, 64, 64}},
       {12, {255, 0, 0}},     {15, {102, 0, 0}},    {17, {204, 153, 255}}, {18, {102, 0, 204}}, {19, {255, 153, 204}},
       {23, {170, 170, 170}}, {27, {41, 121, 255}}, {31, {134, 255, 239}}, {33, {99, 66, 34}},  {34, {110, 22, 138}}};
   return c;
@@ -74,11 +74,19 @@ void writePng(const std::filesystem::path& path, const std::vector<std::uint8_t>
   };
   const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   out.write(reinterpret_cast<const char*>(signature), 8);
-  std::vector<std::uint8_t> ihdr = {static_cast<std::uint8_t>(w >> 24), static_cast<std::uint8_t>(w >> 16),
-                                    static_cast<std::uint8_t>(w >> 8),  static_cast<std::uint8_t>(w),
-                                    static_cast<std::uint8_t>(h >> 24), static_cast<std::uint8_t>(h >> 16),
-                                    static_cast<std::uint8_t>(h >> 8),  static_cast<std::uint8_t>(h),
-                                    8, 2, 0, 0, 0};
+  std::vector<std::uint8_t> ihdr = {static_cast<std::uint8_t>(w >> 24),
+                                    static_cast<std::uint8_t>(w >> 16),
+                                    static_cast<std::uint8_t>(w >> 8),
+                                    static_cast<std::uint8_t>(w),
+                                    static_cast<std::uint8_t>(h >> 24),
+                                    static_cast<std::uint8_t>(h >> 16),
+                                    static_cast<std::uint8_t>(h >> 8),
+                                    static_cast<std::uint8_t>(h),
+                                    8,
+                                    2,
+                                    0,
+                                    0,
+                                    0};
   chunk("IHDR", ihdr);
   chunk("IDAT", packed);
   chunk("IEND", {});
@@ -134,11 +142,13 @@ void renderTopDown(const std::filesystem::path& path, const pcl::PointCloud<swic
   if (!out) fail(path, "cannot open for writing");
   const double size = 2.0 * options.half_extent;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << size << ' ' << size << "\" width=\""
-      << options.pixels << "\" height=\"" << options.pixels << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+      << options.pixels << "\" height=\"" << options.pixels
+      << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   for (const auto& [id, d] : paths)
-    out << "<path stroke=\"" << hex(classColour(options.ontology, id)) << "\" stroke-width=\"0.35\" stroke-linecap=\"round\" d=\""
-        << d.str() << "\"/>\n";
-  out << "<circle cx=\"" << options.half_extent << "\" cy=\"" << options.half_extent << "\" r=\"0.8\" fill=\"#000\"/>\n</svg>\n";
+    out << "<path stroke=\"" << hex(classColour(options.ontology, id))
+        << "\" stroke-width=\"0.35\" stroke-linecap=\"round\" d=\"" << d.str() << "\"/>\n";
+  out << "<circle cx=\"" << options.half_extent << "\" cy=\"" << options.half_extent
+      << "\" r=\"0.8\" fill=\"#000\"/>\n</svg>\n";
   if (!out) fail(path, "write failed");
 }
 

@@ -25,7 +25,7 @@ constexpr float kMixedMinGap = 0.15F;
 constexpr float kMixedMaxGap = 1.5F;
 
 struct BeamCalibration {
-  float sin_true, cos_true;      // the direction the laser really fires at
+  float sin_true, cos_true;        // the direction the laser really fires at
   float sin_nominal, cos_nominal;  // the direction the point is written with
   float range_offset;
 };
@@ -101,7 +101,7 @@ float intensityOf(const SensorModel& m, const SurfaceHit& hit, const Eigen::Vect
 float dropoutProbability(const SensorModel& m, const SurfaceHit& hit, const Eigen::Vector3f& dir, float range) {
   const float rel = range / m.max_range;
   float p = m.dropout + 0.35F * rel * rel * (1.0F - hit.reflectivity);
-  if (hit.reflectivity < 0.05F) p += 0.6F;  // water and wet mud reflect specularly away from the sensor
+  if (hit.reflectivity < 0.05F) p += 0.6F;                // water and wet mud reflect specularly away from the sensor
   if (std::fabs(hit.normal.dot(dir)) < 0.06F) p += 0.4F;  // grazing incidence
   return std::min(p, 0.98F);
 }
@@ -148,8 +148,8 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
       SurfaceHit hit;
       if (!scene.world.trace(origin, dir, m.max_range, t_frame + dt, dynamic, rng, scratch, hit)) continue;
       if (blockedByVehicle(m, local, hit.t)) continue;
-      float range = hit.t + beam.range_offset +
-                    static_cast<float>(rng.normal(0.0, m.range_sigma + m.range_sigma_per_m * hit.t));
+      float range =
+          hit.t + beam.range_offset + static_cast<float>(rng.normal(0.0, m.range_sigma + m.range_sigma_per_m * hit.t));
       std::uint32_t label = static_cast<std::uint32_t>(hit.label) | (static_cast<std::uint32_t>(hit.instance) << 16U);
       if (rng.chance(m.outlier_rate)) {  // a spurious early return (dust, multipath, rain)
         range = static_cast<float>(rng.uniform(m.min_range, hit.t));
@@ -161,8 +161,9 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
       // The world position of the point as written (what a perfect pose would map it to), so that
       // label blobs and tests see the same geometry as the files.
       const Eigen::Vector3f p = range * written_dir;
-      out = {p.x(), p.y(), p.z(), intensityOf(m, hit, dir, range, rng), static_cast<float>(dt), label,
-             origin + rot * p, origin, range, true};
+      out = {
+          p.x(),  p.y(), p.z(), intensityOf(m, hit, dir, range, rng), static_cast<float>(dt), label, origin + rot * p,
+          origin, range, true};
     }
   }
   addMixedPixels(m, rays, beams, cols, rng);

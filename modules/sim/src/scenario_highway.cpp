@@ -11,8 +11,8 @@ namespace swicp::sim::detail {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr std::uint16_t kBuilding = 50, kFence = 51, kOtherStructure = 52, kVegetation = 70, kTrunk = 71,
-                        kTerrainObject = 99, kPole = 80, kSign = 81, kCar = 10, kMovingCar = 252,
-                        kMovingBus = 257, kMovingTruck = 258, kMovingOther = 259;
+                        kTerrainObject = 99, kPole = 80, kSign = 81, kCar = 10, kMovingCar = 252, kMovingBus = 257,
+                        kMovingTruck = 258, kMovingOther = 259;
 constexpr double kMedian = 1.0;
 constexpr double kLane = 3.75;
 double laneCentre(int lane) { return kMedian + 0.5 * kLane + kLane * lane; }  // lane 0 = next to the median
@@ -50,7 +50,8 @@ void highwayObjects(Builder& b) {
     while (s < len) {
       const double run = b.rng.uniform(100.0, 600.0);
       if (b.rng.chance(0.7)) {
-        addRun(b, 0, s, std::min(len, s + run), side * (edge + 0.4), 0.4, 0.35, 0.08, kFence, Material::solid, 0.0, 0.45, 4.0);
+        addRun(b, 0, s, std::min(len, s + run), side * (edge + 0.4), 0.4, 0.35, 0.08, kFence, Material::solid, 0.0,
+               0.45, 4.0);
         for (double t = s; t < std::min(len, s + run); t += 2.0) {
           const Eigen::Vector2d p = r.path.offsetPoint(t, side * (edge + 0.5));
           addCylinder(b, kFence, p, groundZ(b, p.x(), p.y()) - 0.1, 0.05, 0.8, 0.35);
@@ -73,7 +74,8 @@ void highwayObjects(Builder& b) {
         addRun(b, 0, s, std::min(len, s + run), side * (edge + b.rng.uniform(3.5, 6.0)), 0.0, b.rng.uniform(1.5, 3.5),
                b.rng.uniform(1.5, 3.0), kVegetation, Material::foliage, 0.35, 0.45, 3.0);
       } else if (u < 0.92) {
-        addRun(b, 0, s, std::min(len, s + run), side * (edge + 12.0), 0.0, 1.6, 0.05, kFence, Material::porous, 0.6, 0.3);
+        addRun(b, 0, s, std::min(len, s + run), side * (edge + 12.0), 0.0, 1.6, 0.05, kFence, Material::porous, 0.6,
+               0.3);
       }
       s += run + b.rng.uniform(20.0, 120.0);
     }

@@ -60,8 +60,8 @@ void offroadObjects(Builder& b) {
                    b.rng.uniform(0.02, 0.08));
       } else if (u > 0.997) {
         const Eigen::Vector2d d = Eigen::Vector2d(std::cos(u * 1e4), std::sin(u * 1e4));
-        addBox(b, kLog, p, std::atan2(d.y(), d.x()), groundZ(b, p.x(), p.y()) - 0.05, b.rng.uniform(1.5, 3.5), 0.22, 0.2,
-               0.25);
+        addBox(b, kLog, p, std::atan2(d.y(), d.x()), groundZ(b, p.x(), p.y()) - 0.05, b.rng.uniform(1.5, 3.5), 0.22,
+               0.2, 0.25);
       }
     }
   }
@@ -75,7 +75,8 @@ void offroadObjects(Builder& b) {
     sc.ground->addZone({pad, 11.0, kConcrete, 0.3F, true, pz + 0.05, 0.005});
     sc.ground->addZone({trail.path.offsetPoint(s + 14.0, side * 6.0), 5.0, kAsphalt, 0.12F, false, 0.0, 0.005});
     sc.ground->addZone({trail.path.offsetPoint(s - 18.0, side * 12.0), 2.5, kRubble, 0.25F, false, 0.0, 0.1});
-    addBox(b, kBuilding, pad, yaw, pz - 0.3, b.rng.uniform(4.0, 7.0), b.rng.uniform(3.0, 5.0), b.rng.uniform(2.0, 3.5), 0.3);
+    addBox(b, kBuilding, pad, yaw, pz - 0.3, b.rng.uniform(4.0, 7.0), b.rng.uniform(3.0, 5.0), b.rng.uniform(2.0, 3.5),
+           0.3);
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector2d pp = trail.path.offsetPoint(s - 30.0 + 20.0 * i, side * 3.0);
       addCylinder(b, kPole, pp, groundZ(b, pp.x(), pp.y()) - 0.2, 0.12, b.rng.uniform(4.0, 8.0), 0.3);
@@ -87,7 +88,8 @@ void offroadObjects(Builder& b) {
       addBox(b, kObject, c, b.rng.uniform(0.0, kPi), pz, 0.4, 0.4, 0.4, 0.35);
     }
     const Eigen::Vector2d pond = trail.path.offsetPoint(s + 60.0, -side * 20.0);
-    sc.ground->addZone({pond, b.rng.uniform(5.0, 9.0), kWater, 0.02F, true, sc.ground->baseHeight(pond.x(), pond.y()) - 0.2, 0.0});
+    sc.ground->addZone(
+        {pond, b.rng.uniform(5.0, 9.0), kWater, 0.02F, true, sc.ground->baseHeight(pond.x(), pond.y()) - 0.2, 0.0});
     // People standing around the compound.
     const Eigen::Vector2d pp = pad + Eigen::Vector2d(b.rng.normal(0.0, 5.0), b.rng.normal(0.0, 5.0));
     placeParts(agentShape(AgentKind::person, b.rng), kPerson, 0, pp.x(), pp.y(), groundZ(b, pp.x(), pp.y()),

@@ -12,10 +12,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // SemanticKITTI ids
 constexpr std::uint16_t kCar = 10, kBicycle = 11, kBus = 13, kMotorcycle = 15, kTruck = 18, kOtherVehicle = 20,
-                        kPerson = 30, kBuilding = 50, kFence = 51, kOtherStructure = 52, kVegetation = 70,
-                        kTrunk = 71, kPole = 80, kSign = 81, kOtherObject = 99, kMovingCar = 252,
-                        kMovingBicyclist = 253, kMovingPerson = 254, kMovingMotorcyclist = 255, kMovingBus = 257,
-                        kMovingTruck = 258, kMovingOther = 259;
+                        kPerson = 30, kBuilding = 50, kFence = 51, kOtherStructure = 52, kVegetation = 70, kTrunk = 71,
+                        kPole = 80, kSign = 81, kOtherObject = 99, kMovingCar = 252, kMovingBicyclist = 253,
+                        kMovingPerson = 254, kMovingMotorcyclist = 255, kMovingBus = 257, kMovingTruck = 258,
+                        kMovingOther = 259;
 
 Road sideStreet(const Eigen::Vector2d& centre, double z, double heading, double half_length, Rng& rng) {
   const Eigen::Vector2d f(std::cos(heading), std::sin(heading));
@@ -29,8 +29,8 @@ Road sideStreet(const Eigen::Vector2d& centre, double z, double heading, double 
 }
 
 // The bits of a building facing the street: pilasters, balconies and shop fronts that break the plane.
-void facadeRelief(Builder& b, const Eigen::Vector2d& front_mid, const Eigen::Vector2d& along, const Eigen::Vector2d& out,
-                  double half_len, double z, double height, double yaw) {
+void facadeRelief(Builder& b, const Eigen::Vector2d& front_mid, const Eigen::Vector2d& along,
+                  const Eigen::Vector2d& out, double half_len, double z, double height, double yaw) {
   const int floors = std::max(1, static_cast<int>(height / 3.0));
   const double spacing = b.rng.uniform(3.0, 5.0);
   const bool balconies = b.rng.chance(0.5);
@@ -60,8 +60,8 @@ bool addBuilding(Builder& b, int road, double s, double side, double length, dou
   const Eigen::Vector2d out = -side * Eigen::Vector2d(-along.y(), along.x());
   facadeRelief(b, c + (0.5 * depth) * out, along, out, 0.5 * length, z + 0.6, height, yaw);
   if (b.rng.chance(0.3))  // a low annex or garage beside the house
-    addBox(b, b.rng.chance(0.5) ? kBuilding : kOtherStructure, c + (0.5 * length + 2.0) * along, yaw, z,
-           1.5, 0.3 * depth, 1.6, 0.3);
+    addBox(b, b.rng.chance(0.5) ? kBuilding : kOtherStructure, c + (0.5 * length + 2.0) * along, yaw, z, 1.5,
+           0.3 * depth, 1.6, 0.3);
   return true;
 }
 
@@ -86,9 +86,16 @@ void addParked(Builder& b, int road, double s, double lateral, double yaw_flip) 
   const double u = b.rng.uniform();
   AgentKind kind = AgentKind::car;
   std::uint16_t label = kCar;
-  if (u < 0.04) { kind = AgentKind::truck; label = kTruck; }
-  else if (u < 0.08) { kind = AgentKind::van; label = kOtherVehicle; }
-  else if (u < 0.085) { kind = AgentKind::bus; label = kBus; }
+  if (u < 0.04) {
+    kind = AgentKind::truck;
+    label = kTruck;
+  } else if (u < 0.08) {
+    kind = AgentKind::van;
+    label = kOtherVehicle;
+  } else if (u < 0.085) {
+    kind = AgentKind::bus;
+    label = kBus;
+  }
   const auto parts = agentShape(kind, b.rng);
   const Eigen::Vector2d p = r.path.offsetPoint(s, lateral + b.rng.normal(0.0, 0.1));
   const double yaw = r.path.at(s).heading + yaw_flip + b.rng.normal(0.0, 0.03);
@@ -103,8 +110,8 @@ void addStreetFurniture(Builder& b, const Eigen::Vector2d& p, double yaw) {
   } else if (u < 0.6) {  // a bus shelter or kiosk
     addBox(b, kOtherStructure, p, yaw, z, 1.6, 0.7, 1.2, 0.35);
   } else if (u < 0.75) {
-    placeParts(agentShape(AgentKind::person, b.rng), kPerson, b.instance(), p.x(), p.y(), z, yaw + b.rng.uniform(0, 6.28),
-               b.statics);
+    placeParts(agentShape(AgentKind::person, b.rng), kPerson, b.instance(), p.x(), p.y(), z,
+               yaw + b.rng.uniform(0, 6.28), b.statics);
   } else if (u < 0.9) {  // parked bicycle
     addBox(b, kBicycle, p, yaw, z + 0.05, 0.85, 0.05, 0.45, 0.3).instance = b.instance();
   } else {
@@ -123,14 +130,14 @@ void lineSide(Builder& b, int road, double side) {
     const double end = std::min(len - 2.0, s + section);
     const double u = b.rng.uniform();
     const double prop = r.outerEdge() + b.rng.uniform(0.3, 0.8);  // property line
-    if (u < 0.4) {  // row houses close to the sidewalk, small gaps
+    if (u < 0.4) {                                                // row houses close to the sidewalk, small gaps
       double t = s;
       while (t < end) {
         const double l = b.rng.uniform(9.0, 25.0);
         addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(0.5, 2.5));
         t += l + (b.rng.chance(0.4) ? b.rng.uniform(2.0, 6.0) : 0.3);
       }
-    } else if (u < 0.75) {  // detached houses behind a hedge or fence, trees in the front gardens
+    } else if (u < 0.75) {                   // detached houses behind a hedge or fence, trees in the front gardens
       const bool hedge = b.rng.chance(0.5);  // SemanticKITTI's suburbs have many fences (7 % of points)
       if (hedge)
         addRun(b, road, s, end, side * (prop + 0.5), 0.0, b.rng.uniform(1.4, 3.0), b.rng.uniform(0.8, 1.5), kVegetation,
@@ -143,7 +150,8 @@ void lineSide(Builder& b, int road, double side) {
         const double l = b.rng.uniform(9.0, 18.0);
         addBuilding(b, road, t + 0.5 * l, side, l, b.rng.uniform(3.0, 7.0));
         if (b.rng.chance(0.8))
-          addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t + 0.5 * l, side * (prop + 2.5)), b.rng.uniform(0.9, 1.4));
+          addTree(b, kTrunk, kVegetation, r.path.offsetPoint(t + 0.5 * l, side * (prop + 2.5)),
+                  b.rng.uniform(0.9, 1.4));
         t += l + b.rng.uniform(4.0, 12.0);
       }
     } else {  // green: lawn, shrubs and trees; sometimes a fence along a yard or a sports ground
@@ -190,7 +198,8 @@ void lineSide(Builder& b, int road, double side) {
     for (double t = 5.0; t < len - 5.0;) {
       const Eigen::Vector2d p = r.path.offsetPoint(t, side * (r.half_width + 0.5 * r.parking));
       const bool own = b.scene.roads.nearest(p.x(), p.y(), 20).road == road;
-      if (own && b.rng.chance(0.4)) addParked(b, road, t, side * (r.half_width + 0.5 * r.parking), side > 0 ? kPi : 0.0);
+      if (own && b.rng.chance(0.4))
+        addParked(b, road, t, side * (r.half_width + 0.5 * r.parking), side > 0 ? kPi : 0.0);
       t += b.rng.uniform(5.5, 7.5) + (b.rng.chance(0.1) ? b.rng.uniform(5.0, 25.0) : 0.0);
     }
   }
@@ -299,7 +308,8 @@ void urbanAgents(Builder& b) {
     sc.agents.push_back(lead);
     if (main.lanes_per_direction >= 2 && b.rng.chance(b.dynamic_stress ? 0.9 : 0.25)) {
       Agent side = make(b.rng.chance(0.95) ? AgentKind::car : AgentKind::truck, kMovingCar);
-      if (side.parts.size() == 3 && side.parts[0].half.x() > 0.85F && side.parts[1].half.z() > 1.0F) side.label = kMovingTruck;
+      if (side.parts.size() == 3 && side.parts[0].half.x() > 0.85F && side.parts[1].half.z() > 1.0F)
+        side.label = kMovingTruck;
       side.motion = AgentMotion::follow_ego;
       side.lateral = sc.ego_lateral + lane;
       side.s0 = b.rng.uniform(-6.0, 8.0);
@@ -314,7 +324,7 @@ void urbanAgents(Builder& b) {
   const double len = main.path.length();
   for (double tm = b.rng.uniform(0.0, 5.0); tm < duration + 10.0; tm += b.rng.uniform(3.0, 9.0) / mult) {
     const double u = b.rng.uniform();
-    Agent a = u < 0.8 ? make(AgentKind::car, kMovingCar)
+    Agent a = u < 0.8    ? make(AgentKind::car, kMovingCar)
               : u < 0.88 ? make(AgentKind::truck, kMovingTruck)
               : u < 0.93 ? make(AgentKind::bus, kMovingBus)
               : u < 0.97 ? make(AgentKind::van, kMovingOther)

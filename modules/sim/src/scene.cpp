@@ -139,9 +139,12 @@ std::vector<std::pair<int, int>> visibleChunks(const Scene& scene, double radius
 
 void addRoads(detail::Builder& b) {
   const std::string& s = b.scene.scenario;
-  if (s == "highway") detail::highwayRoads(b);
-  else if (s == "offroad") detail::offroadRoads(b);
-  else detail::urbanRoads(b);
+  if (s == "highway")
+    detail::highwayRoads(b);
+  else if (s == "offroad")
+    detail::offroadRoads(b);
+  else
+    detail::urbanRoads(b);
 }
 
 void addObjectsAndAgents(detail::Builder& b) {
@@ -164,7 +167,8 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   const auto names = scenarioNames();
   if (std::find(names.begin(), names.end(), request.scenario) == names.end()) {
     const std::string hint = closestMatch(request.scenario, names);
-    throw Error("--scenario: unknown scenario '" + request.scenario + "' (known: urban, urban-dynamic, highway, offroad" +
+    throw Error("--scenario: unknown scenario '" + request.scenario +
+                "' (known: urban, urban-dynamic, highway, offroad" +
                 (hint.empty() ? std::string(")") : "; did you mean '" + hint + "'?)"));
   }
   if (request.frames == 0) throw Error("--frames: must be at least 1");
@@ -186,8 +190,14 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   sc.sensor = request.sensor;
   sc.grass_mfp = request.scenario == "offroad" ? 0.3 : 0.12;
 
-  detail::Builder b{sc, Rng(hashCombine(request.seed, 0xB0B)), {}, 1, 0.0, request.scenario == "urban-dynamic",
-                    request.recorded.has_value(), {}};
+  detail::Builder b{sc,
+                    Rng(hashCombine(request.seed, 0xB0B)),
+                    {},
+                    1,
+                    0.0,
+                    request.scenario == "urban-dynamic",
+                    request.recorded.has_value(),
+                    {}};
   const double duration = sc.duration() + 1.0;
   const SpeedPlan plan = speedPlan(request.scenario);
   // Planned for the fastest the carrier goes, so the route never runs out (walkers: 1.6 m/s).
@@ -200,7 +210,8 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   } else {
     addRoads(b);
   }
-  sc.ground = std::make_unique<LayoutGround>(sc.roads, styleOf(request.scenario), request.seed, request.recorded.has_value());
+  sc.ground =
+      std::make_unique<LayoutGround>(sc.roads, styleOf(request.scenario), request.seed, request.recorded.has_value());
   if (request.recorded) {
     PoseList poses(request.recorded->begin(), request.recorded->begin() + static_cast<std::ptrdiff_t>(request.frames));
     poses.push_back(request.recorded->size() > request.frames ? (*request.recorded)[request.frames] : poses.back());
@@ -214,9 +225,9 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
     const auto count = static_cast<std::size_t>(duration / EgoMotion::kTableDt) + 2;
     const auto arc = planArcLength(sc.roads.road(0).path, p, 30.0, EgoMotion::kTableDt, count, speed_rng);
     const LayoutGround& ground = *sc.ground;
-    sc.ego = EgoMotion::driven(sc.roads.road(0).path, sc.ego_lateral, arc,
-                               [&ground](double x, double y) { return ground.surfaceHeight(x, y); },
-                               sc.sensor.mount_height);
+    sc.ego = EgoMotion::driven(
+        sc.roads.road(0).path, sc.ego_lateral, arc,
+        [&ground](double x, double y) { return ground.surfaceHeight(x, y); }, sc.sensor.mount_height);
   }
   addObjectsAndAgents(b);
   if (request.platform != Platform::car) detail::clearWalkway(b);

@@ -49,7 +49,8 @@ std::string frameName(std::size_t k) {
 void makeDir(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) fail(dir, "cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
+  if (ec || !fs::is_directory(dir))
+    fail(dir, "cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
   const fs::path probe = dir / ".swicp_write_test";
   std::ofstream test(probe);
   if (!test) fail(dir, "output folder is not writable");
@@ -97,14 +98,17 @@ Simulator::Simulator(const SimOptions& options) : options_(options) {
   scene_ = buildScene(request);
   if (options.predicted_labels) {
     const LabelMap labels = LabelMap::builtin(scene_->ontology);
-    const fs::path config = options.confusion.empty() ? ConfusionModel::defaultConfig(scene_->ontology) : options.confusion;
+    const fs::path config =
+        options.confusion.empty() ? ConfusionModel::defaultConfig(scene_->ontology) : options.confusion;
     confusion_ = ConfusionModel::load(config, labels);
   }
 }
 
 Eigen::Isometry3d Simulator::lidarPose(std::size_t frame) const { return scene_->ego.pose(scene_->frameTime(frame)); }
 
-SimulatedScan Simulator::groundTruthScan(std::size_t frame) const { return simulateScan(*scene_, frame, options_.skew); }
+SimulatedScan Simulator::groundTruthScan(std::size_t frame) const {
+  return simulateScan(*scene_, frame, options_.skew);
+}
 
 SimulatedScan Simulator::scan(std::size_t frame) const {
   SimulatedScan s = groundTruthScan(frame);
@@ -117,7 +121,8 @@ SimSummary simulateSequence(const SimOptions& options, const fs::path& out,
   if (out.empty()) throw Error("--out: an output folder is required");
   if (!options.render.empty()) {
     const std::string ext = options.render.extension().string();
-    if (ext != ".png" && ext != ".svg") fail(options.render, "--render: unsupported picture format '" + ext + "' (use .png or .svg)");
+    if (ext != ".png" && ext != ".svg")
+      fail(options.render, "--render: unsupported picture format '" + ext + "' (use .png or .svg)");
     if (options.render_frame >= options.frames) throw Error("--render-frame: must be below --frames");
   }
   const Simulator sim(options);
@@ -130,7 +135,8 @@ SimSummary simulateSequence(const SimOptions& options, const fs::path& out,
   makeDir(label_dir);
   makeDir(out / "probs");
   if (options.skew) makeDir(out / "point_times");
-  for (const auto& dir : {scan_dir, label_dir, out / "probs", out / "point_times"}) removeStaleFrames(dir, options.frames);
+  for (const auto& dir : {scan_dir, label_dir, out / "probs", out / "point_times"})
+    removeStaleFrames(dir, options.frames);
   if (!options.skew) fs::remove_all(out / "point_times");
   const Eigen::Isometry3d tr = defaultTr();
   io::writeCalib(out / "calib.txt", tr);

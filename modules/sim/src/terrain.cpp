@@ -191,8 +191,10 @@ bool Terrain::march(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_
             // Secant root, refined once on the side that keeps the bracket.
             float tr = tp + fp / (fp - f) * (t - tp);
             const float fr = o.z() + tr * d.z() - fieldAt(tr);
-            if (fr > 0.0F) tr = tr + fr / (fr - f) * (t - tr);
-            else tr = tp + fp / (fp - fr) * (tr - tp);
+            if (fr > 0.0F)
+              tr = tr + fr / (fr - f) * (t - tr);
+            else
+              tr = tp + fp / (fp - fr) * (tr - tp);
             t_hit = tr;
             return true;
           }
@@ -230,7 +232,8 @@ bool Terrain::trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, f
       hit.t = t_stop;
       describe(p, hit);
       // Blades face every way: a random normal keeps grass intensities noisy.
-      hit.normal = Eigen::Vector3f(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()), 1.0F).normalized();
+      hit.normal =
+          Eigen::Vector3f(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()), 1.0F).normalized();
       hit.in_grass = true;
       return true;
     }

@@ -40,7 +40,8 @@ bool resolveHit(const Primitive& p, const Interval& in, const Eigen::Vector3f& o
       t = std::max(in.t_in, 0.0F) + static_cast<float>(rng.exponential(p.density));
       if (t >= in.t_out) return false;
       // Leaves face every way: perturb the normal so intensities scatter.
-      normal = (in.normal + Eigen::Vector3f(static_cast<float>(rng.normal(0.0, 0.8)), static_cast<float>(rng.normal(0.0, 0.8)),
+      normal = (in.normal + Eigen::Vector3f(static_cast<float>(rng.normal(0.0, 0.8)),
+                                            static_cast<float>(rng.normal(0.0, 0.8)),
                                             static_cast<float>(rng.normal(0.0, 0.8))))
                    .normalized();
       soft = true;
@@ -95,7 +96,8 @@ void DynamicScene::build(std::vector<Primitive> primitives, const Eigen::Vector3
   }
 }
 
-void DynamicScene::candidates(const Eigen::Vector3f& dir, const std::uint32_t*& begin, const std::uint32_t*& end) const {
+void DynamicScene::candidates(const Eigen::Vector3f& dir, const std::uint32_t*& begin,
+                              const std::uint32_t*& end) const {
   if (items_.empty()) {
     begin = end = nullptr;
     return;
@@ -139,7 +141,8 @@ void World::buildGrid() {
   offsets_ = counts;
   items_.assign(offsets_.back(), 0);
   std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
-  for (std::uint32_t i = 0; i < statics_.size(); ++i) for_cells(statics_[i], [&](std::size_t c) { items_[fill[c]++] = i; });
+  for (std::uint32_t i = 0; i < statics_.size(); ++i)
+    for_cells(statics_[i], [&](std::size_t c) { items_[fill[c]++] = i; });
 }
 
 void World::testStatic(std::uint32_t index, const Eigen::Vector3f& o, const Eigen::Vector3f& d, double time, Rng& rng,

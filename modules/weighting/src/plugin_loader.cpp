@@ -64,7 +64,8 @@ void checkDescriptor(const fs::path& file, const swicp_weight_plugin_descriptor*
     throw WeightError(Kind::abi_mismatch, where + "descriptor lacks name, create, destroy, compute or params");
   }
   if (!expected.empty() && expected != d->name) {
-    throw WeightError(Kind::abi_mismatch, where + "file provides plugin '" + d->name + "', expected '" + expected + "'");
+    throw WeightError(Kind::abi_mismatch,
+                      where + "file provides plugin '" + d->name + "', expected '" + expected + "'");
   }
 }
 
@@ -81,8 +82,8 @@ void requireNotWorldWritable(const fs::path& file) {
     struct stat info {};
     if (path.empty() || ::stat(path.c_str(), &info) != 0) continue;
     if ((info.st_mode & S_IWOTH) != 0) {
-      throw WeightError(Kind::insecure, path.string() + ": refusing to load plugin " + file.string() +
-                                            ": " + (S_ISDIR(info.st_mode) ? "directory" : "file") +
+      throw WeightError(Kind::insecure, path.string() + ": refusing to load plugin " + file.string() + ": " +
+                                            (S_ISDIR(info.st_mode) ? "directory" : "file") +
                                             " is world-writable (chmod o-w)");
     }
   }
@@ -153,8 +154,8 @@ std::vector<fs::path> pluginSearchPath(const std::vector<fs::path>& first_dirs) 
       rest.remove_prefix(std::min(colon + 1, rest.size()));
       if (entry.empty()) continue;  // "a::b" must not mean the current directory
       if (entry.is_relative()) {
-        throw WeightError(Kind::bad_parameter, "SWICP_PLUGIN_PATH: entry '" + entry.string() +
-                                                   "' is relative; use absolute directories");
+        throw WeightError(Kind::bad_parameter,
+                          "SWICP_PLUGIN_PATH: entry '" + entry.string() + "' is relative; use absolute directories");
       }
       dirs.push_back(entry);
     }

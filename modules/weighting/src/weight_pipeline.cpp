@@ -65,8 +65,9 @@ std::vector<fs::path> configPluginDirs(const IniDocument& config) {
 void checkPipelineSection(const IniDocument& config, const IniSection& section) {
   for (const auto& entry : section.entries) {
     if (std::find(kPipelineKeys.begin(), kPipelineKeys.end(), entry.key) != kPipelineKeys.end()) continue;
-    badParameter(config, entry.line, "unknown key '" + entry.key + "' in [pipeline]" + suggest(entry.key, kPipelineKeys) +
-                                         "; valid keys: stages, plugin_dirs");
+    badParameter(config, entry.line,
+                 "unknown key '" + entry.key + "' in [pipeline]" + suggest(entry.key, kPipelineKeys) +
+                     "; valid keys: stages, plugin_dirs");
   }
 }
 
@@ -111,8 +112,8 @@ void checkStageSections(const IniDocument& config, const std::vector<std::string
     if (!section.name.starts_with(kStagePrefix)) continue;
     const std::string name = section.name.substr(kStagePrefix.size());
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
-    badParameter(config, section.line, "section [" + section.name + "] is not listed in [pipeline] stages" +
-                                           suggest(name, names));
+    badParameter(config, section.line,
+                 "section [" + section.name + "] is not listed in [pipeline] stages" + suggest(name, names));
   }
 }
 
@@ -134,8 +135,8 @@ void checkOntology(const IniDocument& config, const LabelMap& labels) {
   const IniSection* dataset = config.section("dataset");
   const IniEntry* entry = dataset != nullptr ? dataset->find("ontology") : nullptr;
   if (entry != nullptr && entry->value != labels.ontology()) {
-    badParameter(config, entry->line, "config is for ontology '" + entry->value + "' but the data uses '" +
-                                          labels.ontology() + "'");
+    badParameter(config, entry->line,
+                 "config is for ontology '" + entry->value + "' but the data uses '" + labels.ontology() + "'");
   }
 }
 
@@ -267,8 +268,7 @@ struct WeightPipeline::Impl {
   bool runStage(std::size_t index, const swicp_weight_batch& batch, float* out, std::string& error) {
     Stage& stage = stages[index];
     char message[SWICP_WEIGHT_ERROR_SIZE] = {0};
-    const int status =
-        stage.library->descriptor().compute(stage.policy.get(), &batch, out, message, sizeof(message));
+    const int status = stage.library->descriptor().compute(stage.policy.get(), &batch, out, message, sizeof(message));
     if (status == SWICP_OK) return true;
     error = "stage '" + stage.name + "' (plugin " + stage.plugin + "): " + (message[0] ? message : "compute failed");
     return false;
@@ -311,9 +311,8 @@ WeightPipeline WeightPipeline::fromConfig(const IniDocument& config, const Label
     Stage stage = readStage(config, name);
     const bool is_path = stage.plugin.find('/') != std::string::npos;
     // A path names one file; relative to the config's folder like plugin_dirs, never to the CWD.
-    const std::string target = is_path && fs::path(stage.plugin).is_relative()
-                                   ? (configFolder(config) / stage.plugin).string()
-                                   : stage.plugin;
+    const std::string target =
+        is_path && fs::path(stage.plugin).is_relative() ? (configFolder(config) / stage.plugin).string() : stage.plugin;
     stage.library = PluginLibrary::open(findPlugin(target, search_path), is_path ? "" : stage.plugin);
     validateAgainstDocs(config, stage);
     createStage(config, labels, label_args, stage);
@@ -329,10 +328,10 @@ bool WeightPipeline::compute(const swicp_weight_batch& batch, float* weights, st
     p.finish(batch, weights);
     return true;
   }
-  const bool complete = batch.struct_size >= plugin::kMinimumBatchSize && weights != nullptr &&
-                        batch.source_xyz && batch.target_xyz && batch.target_normal && batch.source_label &&
-                        batch.source_probability && batch.target_label && batch.target_probability &&
-                        batch.residual && batch.squared_distance && batch.target_observations;
+  const bool complete = batch.struct_size >= plugin::kMinimumBatchSize && weights != nullptr && batch.source_xyz &&
+                        batch.target_xyz && batch.target_normal && batch.source_label && batch.source_probability &&
+                        batch.target_label && batch.target_probability && batch.residual && batch.squared_distance &&
+                        batch.target_observations;
   if (!complete) {
     error = "weight pipeline: batch is too small or lacks an array";
     if (weights != nullptr) std::fill(weights, weights + batch.count, 0.0F);
@@ -356,7 +355,8 @@ bool WeightPipeline::compute(const swicp_weight_batch& batch, float* weights, st
 std::array<double, kCategoryCount> WeightPipeline::lastCategoryMass() const {
   std::array<double, kCategoryCount> mass{};
   const Impl& p = *impl_;
-  for (std::size_t c = 0; c < p.class_names.size(); ++c) mass[static_cast<std::size_t>(p.class_categories[c])] += p.class_mass[c];
+  for (std::size_t c = 0; c < p.class_names.size(); ++c)
+    mass[static_cast<std::size_t>(p.class_categories[c])] += p.class_mass[c];
   mass[static_cast<std::size_t>(Category::void_)] += p.class_mass.back();
   return mass;
 }

@@ -48,8 +48,8 @@ constexpr auto kCreate = &createFails;
 constexpr auto kCreate = &createOk;
 #endif
 
-const swicp_weight_plugin_descriptor kDescriptor = {
-    kAbi, kSize, kName, "0.0.1", "test", nullptr, 0, kCreate, &destroyNothing, &computeOnes};
+const swicp_weight_plugin_descriptor kDescriptor = {kAbi,    kSize, kName,   "0.0.1",         "test",
+                                                    nullptr, 0,     kCreate, &destroyNothing, &computeOnes};
 
 }  // namespace
 

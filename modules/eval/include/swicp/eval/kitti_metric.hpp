@@ -34,7 +34,7 @@ struct KittiSegment {
 struct KittiLengthRow {
   double length_m = 0;
   std::size_t segment_count = 0;
-  double translation_percent = 0;   // 0 when segment_count == 0
+  double translation_percent = 0;  // 0 when segment_count == 0
   double rotation_deg_per_100m = 0;
 };
 

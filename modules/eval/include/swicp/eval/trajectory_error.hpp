@@ -24,7 +24,7 @@ ErrorStats summarizeErrors(std::vector<double> values);
 struct RelativePoseError {
   ErrorStats translation_m;
   ErrorStats rotation_deg;
-  std::vector<double> per_frame_translation_m;   // entry i-1 for the pair (i-1, i)
+  std::vector<double> per_frame_translation_m;  // entry i-1 for the pair (i-1, i)
   std::vector<double> per_frame_rotation_deg;
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // A LiDAR sequence folder, auto-detected (docs/datasets.md has the full rules):
 //   kitti   velodyne/NNNNNN.bin [+ labels/NNNNNN.label, probs/NNNNNN.bin, point_times/NNNNNN.bin]
-//   rellis  os1_cloud_node_kitti_bin/NNNNNN.bin [+ os1_cloud_node_semantickitti_label_id/NNNNNN.label, probs/, point_times/]
-//   pcd     NNNNNN.pcd files in the folder itself, optional fields intensity, label, probability, time
+//   rellis  os1_cloud_node_kitti_bin/NNNNNN.bin [+ os1_cloud_node_semantickitti_label_id/NNNNNN.label, probs/,
+//   point_times/] pcd     NNNNNN.pcd files in the folder itself, optional fields intensity, label, probability, time
 // plus optional poses.txt (KITTI format; camera frame when calib.txt has Tr), calib.txt and times.txt.
 // Frame numbers come from the trailing digits of the file names and must be consecutive.
 #include <cstddef>

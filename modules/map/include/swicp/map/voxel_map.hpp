@@ -25,7 +25,6 @@
 #include "swicp/map/voxel_map_config.hpp"
 #include "swicp/map/voxel_table.hpp"
 
-
 namespace swicp::map {
 
 /// What one insert() did.
@@ -62,7 +61,8 @@ class VoxelMap {
   /// landing in a full voxel, is not added. The map point nearest to each scan point, when within
   /// reobservation_radius, gains one observation (and one label vote, see label_evidence.hpp) per frame,
   /// and its last_seen becomes `frame`. Normals are then re-estimated only for points whose k-neighbourhood
-  /// changed: at once when they have no normal, otherwise after config().normal_refresh_changes changes. Points are processed in the given order, so equal input gives an equal map.
+  /// changed: at once when they have no normal, otherwise after config().normal_refresh_changes changes. Points are
+  /// processed in the given order, so equal input gives an equal map.
   InsertStats insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame);
 
   /// Drops every point farther than config().max_radius from `center` (one batched pass; returns how
@@ -102,7 +102,8 @@ class VoxelMap {
   /// Neighbourhood changes points()[index] has seen since its normal was last estimated.
   [[nodiscard]] std::size_t pendingChanges(std::size_t index) const { return state_[index].changes; }
 
-  /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are recomputed.
+  /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are
+  /// recomputed.
   [[nodiscard]] std::uint64_t normalsComputed() const { return normals_computed_; }
   /// Incremented by every mutation; lets callers cache things derived from the map.
   [[nodiscard]] std::uint64_t revision() const { return revision_; }

@@ -81,7 +81,7 @@ class VoxelTable {
     std::uint32_t item = kEmpty;
   };
 
-  [[nodiscard]] std::size_t home(const VoxelKey& key) const { return VoxelKeyHash{}(key) & mask_; }
+  [[nodiscard]] std::size_t home(const VoxelKey& key) const { return VoxelKeyHash{}(key)&mask_; }
 
   [[nodiscard]] std::size_t slotOf(const VoxelKey& key) const {
     std::size_t s = home(key);

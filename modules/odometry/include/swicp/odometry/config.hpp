@@ -16,44 +16,45 @@ namespace swicp::odometry {
 /// Per-frame preprocessing, prediction and sanity checks. An empty optional means `auto`: chosen from
 /// the first usable scan by chooseScanScale() (scan_scale.hpp, rule in docs/config.md).
 struct OdometrySettings {
-  double min_range = 2.0;     // m; drops returns from the ego vehicle
-  double max_range = 100.0;   // m; also the scale of the rotation error in the adaptive threshold
+  double min_range = 2.0;                         // m; drops returns from the ego vehicle
+  double max_range = 100.0;                       // m; also the scale of the rotation error in the adaptive threshold
   std::optional<double> map_voxel_size;           // m; voxel of the subset inserted into the map (auto)
   std::optional<double> registration_voxel_size;  // m; voxel of the coarser subset that is registered (auto)
-  double auto_reference_range = 20.0;    // m; scans whose 90th-percentile range is below this get finer auto voxels
-  int auto_min_points = 1200;            // auto voxels shrink until the registration subset has this many points
-  bool deskew = true;                    // motion-compensate when the scan has per-point times
-  double scan_period = 0.1;              // s; sweep duration, used when the sequence has no times
-  double deskew_reference = 0.0;         // fraction of the sweep at which the frame's pose is defined
-  double vertical_angle_correction = 0.0;  // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
+  double auto_reference_range = 20.0;       // m; scans whose 90th-percentile range is below this get finer auto voxels
+  int auto_min_points = 1200;               // auto voxels shrink until the registration subset has this many points
+  bool deskew = true;                       // motion-compensate when the scan has per-point times
+  double scan_period = 0.1;                 // s; sweep duration, used when the sequence has no times
+  double deskew_reference = 0.0;            // fraction of the sweep at which the frame's pose is defined
+  double vertical_angle_correction = 0.0;   // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
   std::optional<double> initial_threshold;  // m; correspondence distance before any model error is known (auto)
-  double min_threshold = 0.3;            // m; lower clamp of the adaptive threshold
-  double max_threshold = 5.0;            // m; upper clamp of the adaptive threshold
-  double min_motion = 0.1;               // m; frames moving less do not update the model error
-  double startup_max_speed = 30.0;       // m/s; velocity unknown: also try forward offsets up to this (0 = off)
-  double startup_step = 0.5;             // m; spacing of those offsets
-  bool recovery = true;                  // poorly supported registrations are retried from other hypotheses
-  double recovery_max_rotation = 60.0;   // deg; largest rotation hypothesis about each axis
-  double recovery_rotation_step = 20.0;  // deg; spacing of the rotation hypotheses
-  int min_points = 100;                  // registration subset smaller than this -> fallback
-  int min_correspondences = 50;          // fewer correspondences -> fallback
-  double min_inlier_ratio = 0.1;         // correspondences / registered points below this -> fallback
-  double min_relative_inlier_ratio = 0.6;  // ... or below this fraction of the recent average ratio
+  double min_threshold = 0.3;               // m; lower clamp of the adaptive threshold
+  double max_threshold = 5.0;               // m; upper clamp of the adaptive threshold
+  double min_motion = 0.1;                  // m; frames moving less do not update the model error
+  double startup_max_speed = 30.0;          // m/s; velocity unknown: also try forward offsets up to this (0 = off)
+  double startup_step = 0.5;                // m; spacing of those offsets
+  bool recovery = true;                     // poorly supported registrations are retried from other hypotheses
+  double recovery_max_rotation = 60.0;      // deg; largest rotation hypothesis about each axis
+  double recovery_rotation_step = 20.0;     // deg; spacing of the rotation hypotheses
+  int min_points = 100;                     // registration subset smaller than this -> fallback
+  int min_correspondences = 50;             // fewer correspondences -> fallback
+  double min_inlier_ratio = 0.1;            // correspondences / registered points below this -> fallback
+  double min_relative_inlier_ratio = 0.6;   // ... or below this fraction of the recent average ratio
   double max_correction_translation = 0.0;  // m; |prediction^-1 * result| beyond this -> fallback (0 = no bound)
   double max_correction_rotation = 0.0;     // deg; likewise for the rotation (0 = no bound)
-  bool require_convergence = false;      // treat "hit max iterations" as a failure
-  bool degenerate_fallback = false;      // degenerate frames: prediction instead of the partial solution
-  int reset_after_failures = 10;         // consecutive rejected frames after which the map restarts
-  bool save_map = false;                 // write map.pcd at the end of the run
+  bool require_convergence = false;         // treat "hit max iterations" as a failure
+  bool degenerate_fallback = false;         // degenerate frames: prediction instead of the partial solution
+  int reset_after_failures = 10;            // consecutive rejected frames after which the map restarts
+  bool save_map = false;                    // write map.pcd at the end of the run
 };
 
 /// The ICP loop (translated into SemanticICP setters by the pipeline).
 struct RegistrationSettings {
   int max_iterations = 30;
-  double translation_epsilon = 1e-3;  // m; stop when the update is smaller (1e-4 cost ~60 % more iterations, no accuracy: docs/performance.md)
-  double rotation_epsilon = 1e-3;     // rad
-  double degeneracy_threshold = 1e-2; // relative eigenvalue below which a direction is unconstrained
-  int steps_per_iteration = 1;        // Gauss-Newton steps per correspondence search
+  double translation_epsilon =
+      1e-3;  // m; stop when the update is smaller (1e-4 cost ~60 % more iterations, no accuracy: docs/performance.md)
+  double rotation_epsilon = 1e-3;      // rad
+  double degeneracy_threshold = 1e-2;  // relative eigenvalue below which a direction is unconstrained
+  int steps_per_iteration = 1;         // Gauss-Newton steps per correspondence search
 };
 
 struct OdometryConfig {

@@ -45,13 +45,14 @@ struct FrameResult {
   bool fallback = false;
   FallbackReason reason = FallbackReason::none;
   bool degenerate = false;
-  bool map_reset = false;       // the map was restarted from this frame
-  double threshold = 0.0;       // correspondence distance used (m)
-  double rms_residual = 0.0;    // m
-  double eigen_ratio = 0.0;     // smallest / largest eigenvalue of the last ICP system (conditioning)
-  bool recovered = false;       // accepted from a hypothesis other than the prediction (recovery_search.cpp)
-  std::string hypothesis = "prediction";  // where the accepted ICP started: prediction, zero_motion, yaw+20, forward_1.5, ...
-  std::string detail;           // the registration's own failure message, when it gave one
+  bool map_reset = false;     // the map was restarted from this frame
+  double threshold = 0.0;     // correspondence distance used (m)
+  double rms_residual = 0.0;  // m
+  double eigen_ratio = 0.0;   // smallest / largest eigenvalue of the last ICP system (conditioning)
+  bool recovered = false;     // accepted from a hypothesis other than the prediction (recovery_search.cpp)
+  std::string hypothesis =
+      "prediction";    // where the accepted ICP started: prediction, zero_motion, yaw+20, forward_1.5, ...
+  std::string detail;  // the registration's own failure message, when it gave one
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };

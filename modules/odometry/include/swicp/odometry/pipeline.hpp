@@ -67,7 +67,7 @@ class OdometryPipeline {
     FallbackReason reason = FallbackReason::none;
     bool converged = false;
     std::optional<Eigen::Isometry3d> icp_result;  // what ICP returned, accepted or not (when finite)
-    std::string hypothesis = "prediction";  // where the winning ICP started (recovery_search.cpp)
+    std::string hypothesis = "prediction";        // where the winning ICP started (recovery_search.cpp)
     EIGEN_MAKE_ALIGNED_OPERATOR_NEW
   };
   /// One starting guess of the recovery search.
@@ -137,7 +137,7 @@ class OdometryPipeline {
   Eigen::Isometry3d last_registered_ = Eigen::Isometry3d::Identity();  // last pose the map agreed with
   double frame_period_;
   int consecutive_failures_ = 0;
-  bool velocity_known_ = false;  // false until a registration was accepted (and after a map reset)
+  bool velocity_known_ = false;        // false until a registration was accepted (and after a map reset)
   double inlier_ratio_average_ = 0.0;  // exponential average over accepted frames (0: none yet)
   double rms_average_ = 0.0;           // likewise for the rms point-to-plane residual
   std::optional<ScanScale> scale_;     // resolved sizes, from the first usable scan

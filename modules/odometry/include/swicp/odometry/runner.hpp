@@ -18,12 +18,12 @@ struct RunOptions {
   std::optional<std::filesystem::path> config;  // default: configs/<ontology>/default.ini
   std::filesystem::path output;
   std::size_t start = 0;
-  std::optional<std::size_t> end;               // exclusive; default: the sequence's size
+  std::optional<std::size_t> end;  // exclusive; default: the sequence's size
   unsigned threads = 1;
   bool quiet = false;
-  bool save_map = false;                        // or odometry.save_map in the config
-  bool progress = false;                        // a progress line on stderr (the CLI sets it on a TTY)
-  std::vector<std::string> overrides;           // "section.key=value", applied after the file
+  bool save_map = false;                           // or odometry.save_map in the config
+  bool progress = false;                           // a progress line on stderr (the CLI sets it on a TTY)
+  std::vector<std::string> overrides;              // "section.key=value", applied after the file
   std::vector<std::filesystem::path> plugin_dirs;  // extra weight-plugin directories
 };
 
@@ -34,9 +34,9 @@ struct RunSummary {
   std::size_t degenerate = 0;
   double median_ms = 0.0;
   double p95_ms = 0.0;
-  io::Trajectory poses;      // in the ground truth's frame (camera frame when calib.txt has Tr)
+  io::Trajectory poses;  // in the ground truth's frame (camera frame when calib.txt has Tr)
   io::Trajectory poses_lidar;
-  std::vector<FrameResult> frame_results;  // what frames.csv holds, one per frame
+  std::vector<FrameResult> frame_results;         // what frames.csv holds, one per frame
   std::optional<eval::EvaluationReport> metrics;  // when the sequence has ground truth
 };
 

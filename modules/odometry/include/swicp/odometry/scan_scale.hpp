@@ -18,10 +18,10 @@
 namespace swicp::odometry {
 
 struct ScanScale {
-  double map_voxel = 0.8;           // m
-  double registration_voxel = 1.5;  // m
-  double initial_threshold = 2.0;   // m
-  double range_p90 = 0.0;           // m, of the cropped scan (0: no usable point)
+  double map_voxel = 0.8;               // m
+  double registration_voxel = 1.5;      // m
+  double initial_threshold = 2.0;       // m
+  double range_p90 = 0.0;               // m, of the cropped scan (0: no usable point)
   std::size_t registration_points = 0;  // size of the registration subset with these voxels
 };
 

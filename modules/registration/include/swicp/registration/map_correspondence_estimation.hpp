@@ -28,7 +28,8 @@ class VoxelMap;
 
 // Declared here, defined in map_correspondence_estimation.cpp (see the header comment).
 template <>
-pcl::registration::CorrespondenceEstimationBase<swicp::ScanPoint, swicp::MapPoint, float>::CorrespondenceEstimationBase();
+pcl::registration::CorrespondenceEstimationBase<swicp::ScanPoint, swicp::MapPoint,
+                                                float>::CorrespondenceEstimationBase();
 template <>
 pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, swicp::MapPoint, float>::CorrespondenceEstimationBase();
 

@@ -25,9 +25,9 @@ struct PointToPlaneTerms {
 };
 
 struct PointToPlaneSolverOptions {
-  int max_iterations = 10;          ///< Gauss-Newton steps on the fixed correspondences
-  double step_tolerance = 1e-10;    ///< stop when |Δθ|·L and |Δt| are both below this (metres)
-  bool levenberg_marquardt = false; ///< damp with λ·diag(H) and reject steps that raise the cost
+  int max_iterations = 10;           ///< Gauss-Newton steps on the fixed correspondences
+  double step_tolerance = 1e-10;     ///< stop when |Δθ|·L and |Δt| are both below this (metres)
+  bool levenberg_marquardt = false;  ///< damp with λ·diag(H) and reject steps that raise the cost
   double initial_lambda = 1e-4;
   /// A direction whose eigenvalue is below ratio × the largest one is reported unconstrained and not
   /// updated (0 disables the projection; the system is then solved with LDLT).
@@ -39,11 +39,11 @@ struct PointToPlaneSolverOptions {
 /// units of weight·m² and can be compared: parameters are (L·ω, t), ω the rotation vector about c.
 struct PointToPlaneSolution {
   Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();  ///< maps source points onto targets
-  Vector6d eigenvalues = Vector6d::Zero();  ///< ascending, of the last linearised system
-  Matrix6d eigenvectors = Matrix6d::Identity();  ///< columns match eigenvalues, order (L·ω, t)
-  std::array<bool, 6> constrained{};        ///< per eigen-direction: updated (true) or projected out
-  bool degenerate = false;                  ///< some direction was projected out
-  bool valid = false;                       ///< at least one usable term and a finite solution
+  Vector6d eigenvalues = Vector6d::Zero();                      ///< ascending, of the last linearised system
+  Matrix6d eigenvectors = Matrix6d::Identity();                 ///< columns match eigenvalues, order (L·ω, t)
+  std::array<bool, 6> constrained{};  ///< per eigen-direction: updated (true) or projected out
+  bool degenerate = false;            ///< some direction was projected out
+  bool valid = false;                 ///< at least one usable term and a finite solution
   int iterations = 0;
   std::size_t used_terms = 0;
   double weight_sum = 0.0;

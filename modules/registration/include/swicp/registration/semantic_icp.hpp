@@ -52,15 +52,15 @@ struct RegistrationReport {
   int iterations = 0;
   std::size_t correspondences = 0;  ///< positive-weight correspondences of the last iteration
   bool converged = false;
-  bool degenerate = false;          ///< some direction was not updated in the last iteration
+  bool degenerate = false;  ///< some direction was not updated in the last iteration
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();  ///< ascending
   std::array<bool, 6> constrained_directions{};  ///< per eigenvalue: updated (true) or held
-  double rms_residual = 0.0;        ///< sqrt(Σ w r² / Σ w) of the last iteration's correspondences
-  std::string weight_error;         ///< the weight function's message when it failed
+  double rms_residual = 0.0;                     ///< sqrt(Σ w r² / Σ w) of the last iteration's correspondences
+  std::string weight_error;                      ///< the weight function's message when it failed
   // Extensions beyond the shared contract:
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  ///< columns
-  double lever_arm = 1.0;           ///< L (m) scaling the rotation parameters
-  std::size_t matched = 0;          ///< matches with a usable normal, before weighting
+  double lever_arm = 1.0;   ///< L (m) scaling the rotation parameters
+  std::size_t matched = 0;  ///< matches with a usable normal, before weighting
   double weight_sum = 0.0;
   /// Why the registration stopped early (final transformation = guess); empty when it ran to
   /// convergence or to the iteration cap (then converged tells which).

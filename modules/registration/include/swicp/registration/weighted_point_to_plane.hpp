@@ -53,39 +53,49 @@ class WeightedPointToPlaneEstimation
   void estimateRigidTransformation(const pcl::PointCloud<PointSource>& src, const pcl::PointCloud<PointTarget>& tgt,
                                    Matrix4& transformation) const override {
     checkSizes(src.size(), tgt.size(), "point pairs");
-    gatherAndSolve(src.size(), [&](std::size_t i) { return std::pair{&src[i], &tgt[i]}; }, transformation);
+    gatherAndSolve(
+        src.size(),
+        [&](std::size_t i) {
+          return std::pair{&src[i], &tgt[i]};
+        },
+        transformation);
   }
 
   void estimateRigidTransformation(const pcl::PointCloud<PointSource>& src, const pcl::Indices& indices_src,
                                    const pcl::PointCloud<PointTarget>& tgt, Matrix4& transformation) const override {
     checkSizes(indices_src.size(), tgt.size(), "source indices");
-    gatherAndSolve(indices_src.size(),
-                   [&](std::size_t i) { return std::pair{&src[static_cast<std::size_t>(indices_src[i])], &tgt[i]}; },
-                   transformation);
+    gatherAndSolve(
+        indices_src.size(),
+        [&](std::size_t i) {
+          return std::pair{&src[static_cast<std::size_t>(indices_src[i])], &tgt[i]};
+        },
+        transformation);
   }
 
   void estimateRigidTransformation(const pcl::PointCloud<PointSource>& src, const pcl::Indices& indices_src,
                                    const pcl::PointCloud<PointTarget>& tgt, const pcl::Indices& indices_tgt,
                                    Matrix4& transformation) const override {
     checkSizes(indices_src.size(), indices_tgt.size(), "source indices");
-    gatherAndSolve(indices_src.size(),
-                   [&](std::size_t i) {
-                     return std::pair{&src[static_cast<std::size_t>(indices_src[i])],
-                                      &tgt[static_cast<std::size_t>(indices_tgt[i])]};
-                   },
-                   transformation);
+    gatherAndSolve(
+        indices_src.size(),
+        [&](std::size_t i) {
+          return std::pair{&src[static_cast<std::size_t>(indices_src[i])],
+                           &tgt[static_cast<std::size_t>(indices_tgt[i])]};
+        },
+        transformation);
   }
 
   void estimateRigidTransformation(const pcl::PointCloud<PointSource>& src, const pcl::PointCloud<PointTarget>& tgt,
                                    const pcl::Correspondences& correspondences,
                                    Matrix4& transformation) const override {
-    gatherAndSolve(correspondences.size(),
-                   [&](std::size_t i) {
-                     const pcl::Correspondence& c = correspondences[i];
-                     return std::pair{&src[static_cast<std::size_t>(c.index_query)],
-                                      &tgt[static_cast<std::size_t>(c.index_match)]};
-                   },
-                   transformation);
+    gatherAndSolve(
+        correspondences.size(),
+        [&](std::size_t i) {
+          const pcl::Correspondence& c = correspondences[i];
+          return std::pair{&src[static_cast<std::size_t>(c.index_query)],
+                           &tgt[static_cast<std::size_t>(c.index_match)]};
+        },
+        transformation);
   }
 
  private:

@@ -30,8 +30,8 @@ struct Agent {
   double lateral = 0.0;  // m left of the road centre
   int direction = 1;     // +1 with the road's arc length, -1 against it (oncoming)
   AgentMotion motion = AgentMotion::along_road;
-  double s0 = 0.0;     // along_road: arc length at t=0; follow_ego: gap to the ego's arc length
-  double speed = 0.0;  // m/s (along_road)
+  double s0 = 0.0;      // along_road: arc length at t=0; follow_ego: gap to the ego's arc length
+  double speed = 0.0;   // m/s (along_road)
   double wobble = 0.0;  // m amplitude of slow speed variation (gap breathing)
   double wobble_period = 20.0;
   double phase = 0.0;
@@ -48,14 +48,13 @@ float agentHalfLength(const std::vector<AgentPart>& parts);
 
 /// Where agent `a` stands at time t (road position and heading); false when it is not active or off
 /// its road. `ego_s` is the ego's arc length on road 0.
-bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double ego_s, Eigen::Vector2d& xy,
-                    double& yaw);
+bool agentPlacement(const Agent& a, const RoadNetwork& roads, double t, double ego_s, Eigen::Vector2d& xy, double& yaw);
 
 /// World-frame primitives of all active agents at time t. `ego_s` is the ego's arc length on road 0.
 /// Agents farther than `reach` from `sensor` (xy) are left out.
 std::vector<Primitive> agentPrimitives(const std::vector<Agent>& agents, const RoadNetwork& roads,
-                                       const Terrain& terrain, double t, double ego_s,
-                                       const Eigen::Vector3d& sensor, double reach);
+                                       const Terrain& terrain, double t, double ego_s, const Eigen::Vector3d& sensor,
+                                       double reach);
 
 /// Same placement for static objects: primitives of `parts` standing at (x, y, z) with heading yaw.
 void placeParts(const std::vector<AgentPart>& parts, std::uint16_t label, std::uint16_t instance, double x, double y,

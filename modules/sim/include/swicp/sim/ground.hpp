@@ -18,8 +18,8 @@ struct GroundZone {
   double radius = 5.0;
   std::uint16_t label = 0;
   float reflectivity = 0.2F;
-  bool flat = false;     // flat surface at `level` (water) instead of following the relief
-  double level = 0.0;    // for flat zones
+  bool flat = false;   // flat surface at `level` (water) instead of following the relief
+  double level = 0.0;  // for flat zones
   double roughness = 0.01;
 };
 

@@ -26,7 +26,9 @@ class Path2D {
   /// Integrates a curvature profile given at kSpacing steps from a start pose.
   static Path2D fromCurvature(const Eigen::Vector2d& start, double heading, const std::vector<double>& curvature);
 
-  [[nodiscard]] double length() const { return points_.empty() ? 0.0 : kSpacing * static_cast<double>(points_.size() - 1); }
+  [[nodiscard]] double length() const {
+    return points_.empty() ? 0.0 : kSpacing * static_cast<double>(points_.size() - 1);
+  }
   [[nodiscard]] bool empty() const { return points_.size() < 2; }
   [[nodiscard]] const Points2d& points() const { return points_; }
   /// Interpolated sample at arc length s (clamped to the ends).

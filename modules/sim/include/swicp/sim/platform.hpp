@@ -34,7 +34,7 @@ WalkLine offsetWalkLine(const Path2D& road, double lateral);
 
 /// Gait and body parameters drawn once per seed; exposed so tests can check the bands.
 struct GaitParameters {
-  double mount_height = 1.5;   // m, sensor above the ground at rest
+  double mount_height = 1.5;    // m, sensor above the ground at rest
   double step_frequency = 1.9;  // Hz (hand-held: steps; legged: gait cycle)
   double bob = 0.02;            // m, vertical amplitude while moving
   double pitch_sway = 0.04;     // rad amplitude while moving

@@ -27,12 +27,12 @@ struct SensorModel {
   // but points are written with the nominal angles, as a real driver does. KITTI's HDL-64E points are
   // known to sit ~0.2 deg too low (IMLS-SLAM and CT-ICP re-tilt them): a flat road appears as a shallow
   // bowl, one of the systematic errors behind real-world drift. Per-beam errors are drawn once per seed.
-  float elevation_bias_deg = 0.0F;    // common to every beam
-  float elevation_error_deg = 0.0F;   // 1-sigma per beam
-  float range_offset_sigma = 0.0F;    // m, 1-sigma constant range offset per beam
+  float elevation_bias_deg = 0.0F;   // common to every beam
+  float elevation_error_deg = 0.0F;  // 1-sigma per beam
+  float range_offset_sigma = 0.0F;   // m, 1-sigma constant range offset per beam
   // Beam footprint at depth edges: when neighbouring rays hit surfaces less than a pulse length apart
   // the echoes merge and the return lies in between ("mixed pixels"); annotators leave those unlabelled.
-  float mixed_pixel_rate = 0.0F;      // probability that such an edge ray returns a blended range
+  float mixed_pixel_rate = 0.0F;  // probability that such an edge ray returns a blended range
   // The carrying vehicle's roof and body below the sensor (sensor frame): rays through it are lost. KITTI's
   // lowest beam still reaches the ground ~4 m ahead, less behind where the roof is longer.
   Eigen::Vector3f blind_min{-1.6F, -0.85F, -2.0F};

@@ -29,7 +29,7 @@ struct SimOptions {
   std::string sensor;  // empty: defaultSensor(scenario)
   bool predicted_labels = true;
   bool skew = false;
-  bool ideal_sensor = false;  // no calibration error, no mixed pixels (sensor::makeIdeal)
+  bool ideal_sensor = false;         // no calibration error, no mixed pixels (sensor::makeIdeal)
   std::filesystem::path trajectory;  // KITTI camera-frame poses to follow (empty: plan a drive)
   std::filesystem::path confusion;   // empty: configs/sim/confusion_<ontology>.ini
   std::filesystem::path render;      // picture of frame render_frame (.png or .svg)
@@ -46,10 +46,10 @@ Eigen::Isometry3d defaultTr();
 struct SimSummary {
   std::size_t frames = 0;
   std::size_t points = 0;
-  double path_length = 0.0;  // m, ground truth
+  double path_length = 0.0;                          // m, ground truth
   std::map<std::uint32_t, std::uint64_t> gt_counts;  // semantic id -> points (ground truth)
-  std::uint64_t labelled = 0;   // returned points
-  std::uint64_t mislabelled = 0;  // predicted != ground truth
+  std::uint64_t labelled = 0;                        // returned points
+  std::uint64_t mislabelled = 0;                     // predicted != ground truth
 };
 
 /// The simulator one frame at a time (tests and benchmarks use this; the app uses simulateSequence).

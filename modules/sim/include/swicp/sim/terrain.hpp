@@ -20,8 +20,8 @@ class GroundSource {
   virtual ~GroundSource() = default;
   /// Fills heights and grass-layer thickness at the (n+1)^2 corners and labels/reflectivities at the
   /// n^2 cells of the square whose lower-left corner is (x0, y0); corner (i, j) is at (x0+i*cell, y0+j*cell).
-  virtual void fillChunk(double x0, double y0, double cell, int n, float* heights, float* grass,
-                         std::uint16_t* labels, float* reflectivity) const = 0;
+  virtual void fillChunk(double x0, double y0, double cell, int n, float* heights, float* grass, std::uint16_t* labels,
+                         float* reflectivity) const = 0;
 };
 
 struct GroundHit {
@@ -34,9 +34,9 @@ struct GroundHit {
 
 class Terrain {
  public:
-  static constexpr int kCells = 64;         // cells per chunk side
-  static constexpr float kCell = 0.25F;     // m
-  static constexpr int kBlockCells = 8;     // cells per acceleration block side (2 m)
+  static constexpr int kCells = 64;      // cells per chunk side
+  static constexpr float kCell = 0.25F;  // m
+  static constexpr int kBlockCells = 8;  // cells per acceleration block side (2 m)
   static constexpr float kChunkSize = kCells * kCell;
 
   /// Chunk coordinates of a world position.

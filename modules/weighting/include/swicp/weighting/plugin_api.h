@@ -102,11 +102,11 @@ typedef struct swicp_weight_policy swicp_weight_policy; /* opaque, owned by the 
 #define SWICP_ERROR 1
 
 typedef struct swicp_weight_plugin_descriptor {
-  uint32_t abi_version; /* SWICP_WEIGHT_ABI_VERSION */
-  uint32_t struct_size; /* sizeof(swicp_weight_plugin_descriptor) */
-  const char* name;     /* plugin name used in configs, e.g. "class_weight" */
-  const char* version;  /* the plugin's own version, e.g. "1.0.0" */
-  const char* compiler_abi; /* informational: compiler and standard library that built it */
+  uint32_t abi_version;          /* SWICP_WEIGHT_ABI_VERSION */
+  uint32_t struct_size;          /* sizeof(swicp_weight_plugin_descriptor) */
+  const char* name;              /* plugin name used in configs, e.g. "class_weight" */
+  const char* version;           /* the plugin's own version, e.g. "1.0.0" */
+  const char* compiler_abi;      /* informational: compiler and standard library that built it */
   const swicp_param_doc* params; /* array of documented parameters */
   size_t param_count;
   /* Returns a new policy or NULL and writes a message (NUL-terminated, at most error_size bytes). */

@@ -199,7 +199,8 @@ class Params {
   [[nodiscard]] double real(std::string_view key) const {
     double value = 0;
     const std::string raw = text(key);
-    if (!detail::parseNumber(raw, value)) throw ParameterError(where() + std::string(key) + " = " + raw + " is not a number");
+    if (!detail::parseNumber(raw, value))
+      throw ParameterError(where() + std::string(key) + " = " + raw + " is not a number");
     return value;
   }
   [[nodiscard]] long integer(std::string_view key) const { return static_cast<long>(std::llround(real(key))); }
@@ -247,7 +248,7 @@ class Params {
     std::vector<std::string> names;
     for (const auto& doc : docs_) names.emplace_back(doc.key);
     throw ParameterError(where() + "unknown parameter '" + std::string(key) + "'" + detail::suggestion(key, names) +
-                      "; valid keys: " + validKeys());
+                         "; valid keys: " + validKeys());
   }
   void validate(const ParamValue& value) const {
     const swicp_param_doc& doc = docFor(value.key);
@@ -302,13 +303,13 @@ class Ontology {
     std::vector<std::string> names;
     for (const auto& label : labels_) names.push_back(label.name);
     throw ParameterError(where + "unknown class '" + std::string(name) + "' in ontology " + name_ +
-                      detail::suggestion(name, names));
+                         detail::suggestion(name, names));
   }
   void requireCategory(std::string_view name, const std::string& where) const {
     const auto& names = standardCategories();
     if (std::find(names.begin(), names.end(), name) != names.end()) return;
     throw ParameterError(where + "unknown category '" + std::string(name) + "'" + detail::suggestion(name, names) +
-                      "; categories: structure, road, ground, vegetation, vehicle, dynamic, void");
+                         "; categories: structure, road, ground, vegetation, vehicle, dynamic, void");
   }
   /// A table indexed by semantic id (0..maxId) filled by f(label); ids outside the ontology get `fallback`.
   template <typename T, typename F>
@@ -421,10 +422,9 @@ constexpr swicp_weight_plugin_descriptor makeDescriptor(const char* name, const 
 }  // namespace swicp::plugin
 
 /// Defines the plugin's descriptor and its one exported entry point (use once per plugin library).
-#define SWICP_WEIGHT_PLUGIN(Policy, plugin_name, plugin_version)                                          \
-  extern "C" SWICP_WEIGHT_PLUGIN_EXPORT const swicp_weight_plugin_descriptor* SWICP_WEIGHT_PLUGIN_ENTRY_NAME( \
-      void) {                                                                                              \
-    static const swicp_weight_plugin_descriptor descriptor =                                               \
-        ::swicp::plugin::makeDescriptor<Policy>(plugin_name, plugin_version);                             \
-    return &descriptor;                                                                                    \
+#define SWICP_WEIGHT_PLUGIN(Policy, plugin_name, plugin_version)                                                     \
+  extern "C" SWICP_WEIGHT_PLUGIN_EXPORT const swicp_weight_plugin_descriptor* SWICP_WEIGHT_PLUGIN_ENTRY_NAME(void) { \
+    static const swicp_weight_plugin_descriptor descriptor =                                                         \
+        ::swicp::plugin::makeDescriptor<Policy>(plugin_name, plugin_version);                                        \
+    return &descriptor;                                                                                              \
   }

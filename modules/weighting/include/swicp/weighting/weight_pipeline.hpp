@@ -18,9 +18,9 @@ enum class Combine { multiply, min };
 
 /// Weight mass of one class in the last compute() call.
 struct ClassMass {
-  std::uint32_t id = 0;       // semantic id; kUnknownClassId for ids outside the ontology
+  std::uint32_t id = 0;  // semantic id; kUnknownClassId for ids outside the ontology
   std::string name;
-  double mass = 0;            // sum of final weights of correspondences whose scan label is this class
+  double mass = 0;  // sum of final weights of correspondences whose scan label is this class
   std::size_t correspondences = 0;
 };
 inline constexpr std::uint32_t kUnknownClassId = 0xFFFFFFFFU;

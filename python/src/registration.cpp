@@ -81,6 +81,7 @@ py::dict reportDict(const SemanticICP<ScanPoint>& icp) {
   d["weight_sum"] = r.weight_sum;
   d["weight_error"] = r.weight_error;
   d["failure"] = r.failure;
+  d["failure_reason"] = registrationFailureName(r.failure_reason);
   // The last iteration's positive-weight matches: (source index, target index) and their weights.
   const auto& pairs = icp.lastCorrespondences();
   py::array_t<std::int64_t> indices({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});

@@ -36,7 +36,7 @@ def test_recovers_a_known_offset(clouds):
     assert transform.shape == (4, 4) and transform.dtype == np.float64
     np.testing.assert_allclose(transform[:3, 3], OFFSET, atol=1e-3)
     np.testing.assert_allclose(transform[:3, :3], np.eye(3), atol=1e-4)
-    assert report["converged"] and report["failure"] == ""
+    assert report["converged"] and report["failure"] == "" and report["failure_reason"] == "none"
     assert report["correspondences"] > 1000 and not report["degenerate"]
     assert report["pairs"].shape == (report["correspondences"], 2)
     assert report["weights"].shape == (report["correspondences"],)
@@ -93,6 +93,7 @@ def test_zero_weights_fail_the_registration(clouds):
     source, target = clouds
     transform, report = swicp.register(source, target, weights=lambda b: np.zeros(b["count"]))
     assert not report["converged"] and report["failure"]
+    assert report["failure_reason"] == "too_few_correspondences"  # zero weights leave no correspondence
     np.testing.assert_array_equal(transform, np.eye(4))
 
 

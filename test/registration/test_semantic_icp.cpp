@@ -230,6 +230,7 @@ TEST(SemanticIcp, WeightFunctionFailureFailsTheRegistration) {
   const AlignResult r = alignTo(icp, sourceFrom(roomScene(), Eigen::Isometry3d::Identity(), 3), guess);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.report.weight_error, "stage class_weight: unknown label 7");
+  EXPECT_EQ(r.report.failure_reason, swicp::RegistrationFailure::weight_function);
   EXPECT_TRUE(r.pose.isApprox(guess, 1e-6));
 }
 
@@ -258,6 +259,8 @@ TEST(SemanticIcp, TooFewCorrespondencesFails) {
   const AlignResult r = alignTo(icp, sourceFrom(roomScene(), Eigen::Isometry3d::Identity(), 3), far);
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.report.failure.find("too few correspondences"), std::string::npos) << r.report.failure;
+  EXPECT_EQ(r.report.failure_reason, swicp::RegistrationFailure::too_few_correspondences);
+  EXPECT_STREQ(swicp::registrationFailureName(r.report.failure_reason), "too_few_correspondences");
   EXPECT_TRUE(r.pose.isApprox(far, 1e-6));
 }
 

@@ -25,8 +25,12 @@ bool insertsOnFallback(FallbackReason reason) {
 }
 
 FallbackReason classifyFailure(const RegistrationReport& report, std::size_t min_correspondences) {
-  if (!report.weight_error.empty()) return FallbackReason::weight_error;
-  if (report.correspondences < min_correspondences) return FallbackReason::too_few_correspondences;
+  if (report.failure_reason == RegistrationFailure::weight_function) return FallbackReason::weight_error;
+  // The registration's own minimum is 6 (a 6-DoF solve): below the pipeline's, any failure is "too few".
+  if (report.failure_reason == RegistrationFailure::too_few_correspondences ||
+      report.correspondences < min_correspondences) {
+    return FallbackReason::too_few_correspondences;
+  }
   return FallbackReason::registration_error;
 }
 
@@ -237,8 +241,9 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   if (weights_) result.category_weight_mass = weights_->lastCategoryMass();
 
   Eigen::Isometry3d registered(icp_.getFinalTransformation().cast<double>());
-  if (!report.failure.empty() || !report.weight_error.empty()) {
-    result.detail = report.weight_error.empty() ? report.failure : report.weight_error;
+  if (report.failure_reason != RegistrationFailure::none) {
+    result.detail =
+        report.failure_reason == RegistrationFailure::weight_function ? report.weight_error : report.failure;
     outcome.reason = classifyFailure(report, static_cast<std::size_t>(config_.odometry.min_correspondences));
     return outcome;
   }

@@ -167,7 +167,8 @@ void SemanticICP<PointSource>::setConvergenceTolerances(double translation, doub
 }
 
 template <typename PointSource>
-bool SemanticICP<PointSource>::fail(const std::string& why, const Matrix4& guess) {
+bool SemanticICP<PointSource>::fail(RegistrationFailure reason, const std::string& why, const Matrix4& guess) {
+  report_.failure_reason = reason;
   report_.failure = why;
   this->converged_ = false;
   this->final_transformation_ = guess;
@@ -241,7 +242,8 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
     ws.target_planarity.push_back(q.planarity);
   }
   report_.matched = ws.batch_source.size();
-  if (!computeWeights(ws, iteration)) return fail("weight function: " + report_.weight_error, guess);
+  if (!computeWeights(ws, iteration))
+    return fail(RegistrationFailure::weight_function, "weight function: " + report_.weight_error, guess);
 
   ws.term_source.clear(), ws.term_target.clear(), ws.term_normal.clear(), ws.term_weight.clear();
   correspondences_.clear();
@@ -258,14 +260,16 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
   }
   report_.correspondences = weights_.size();
   if (weights_.size() < this->min_number_correspondences_)
-    return fail("too few correspondences: " + std::to_string(weights_.size()) + " with positive weight, need " +
+    return fail(RegistrationFailure::too_few_correspondences,
+                "too few correspondences: " + std::to_string(weights_.size()) + " with positive weight, need " +
                     std::to_string(this->min_number_correspondences_),
                 guess);
 
   const registration::PointToPlaneTerms terms{ws.term_weight.size(), ws.term_source.data(), ws.term_target.data(),
                                               ws.term_normal.data(), ws.term_weight.data()};
   const registration::PointToPlaneSolution solution = registration::solvePointToPlane(terms, solver_);
-  if (!solution.valid) return fail("the point-to-plane system could not be solved", guess);
+  if (!solution.valid)
+    return fail(RegistrationFailure::unsolvable, "the point-to-plane system could not be solved", guess);
   report_.eigenvalues = solution.eigenvalues;
   report_.eigenvectors = solution.eigenvectors;
   report_.constrained_directions = solution.constrained;
@@ -293,7 +297,8 @@ void SemanticICP<PointSource>::computeTransformation(PointCloudSource& output, c
   this->final_transformation_ = guess;
   bool ok = true;
   if (const auto& map = correspondence_search_->targetMap()) this->target_ = map->cloudPtr();
-  if (!correspondence_search_->prepareTarget() || this->target_->empty()) ok = fail("no target points", guess);
+  if (!correspondence_search_->prepareTarget() || this->target_->empty())
+    ok = fail(RegistrationFailure::no_target, "no target points", guess);
 
   Workspace ws;
   const auto& input = *this->input_;
@@ -335,6 +340,22 @@ double SemanticICP<PointSource>::getFitnessScore(double max_range) {
   for (const pcl::Correspondence& m : matches)
     if (m.distance <= max_range) sum += m.distance, ++used;
   return used > 0 ? sum / static_cast<double>(used) : std::numeric_limits<double>::max();
+}
+
+const char* registrationFailureName(RegistrationFailure failure) {
+  switch (failure) {
+    case RegistrationFailure::none:
+      return "none";
+    case RegistrationFailure::no_target:
+      return "no_target";
+    case RegistrationFailure::weight_function:
+      return "weight_function";
+    case RegistrationFailure::too_few_correspondences:
+      return "too_few_correspondences";
+    case RegistrationFailure::unsolvable:
+      return "unsolvable";
+  }
+  return "unknown";
 }
 
 template class SemanticICP<ScanPoint>;

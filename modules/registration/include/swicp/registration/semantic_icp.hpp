@@ -48,6 +48,18 @@ namespace swicp {
 
 /// What the last align() did. Eigen-quantities are those of the last iteration's 6×6 system, in the
 /// solver's parameters (L·ω about the source centroid, t): see PointToPlaneSolution.
+/// Why a registration stopped early (its final transformation is then the guess).
+enum class RegistrationFailure {
+  none,                     ///< ran to convergence or to the iteration cap (converged tells which)
+  no_target,                ///< no target points
+  weight_function,          ///< the weight function failed (weight_error says why)
+  too_few_correspondences,  ///< fewer positive-weight correspondences than the minimum
+  unsolvable,               ///< the point-to-plane system could not be solved
+};
+
+/// The enum's name as written above ("none", "weight_function", ...).
+const char* registrationFailureName(RegistrationFailure failure);
+
 struct RegistrationReport {
   int iterations = 0;
   std::size_t correspondences = 0;  ///< positive-weight correspondences of the last iteration
@@ -62,8 +74,9 @@ struct RegistrationReport {
   double lever_arm = 1.0;   ///< L (m) scaling the rotation parameters
   std::size_t matched = 0;  ///< matches with a usable normal, before weighting
   double weight_sum = 0.0;
-  /// Why the registration stopped early (final transformation = guess); empty when it ran to
-  /// convergence or to the iteration cap (then converged tells which).
+  /// Why the registration stopped early (final transformation = guess), and the same as a message;
+  /// none / empty when it ran to convergence or to the iteration cap (then converged tells which).
+  RegistrationFailure failure_reason = RegistrationFailure::none;
   std::string failure;
 };
 
@@ -123,7 +136,7 @@ class SemanticICP : public pcl::Registration<PointSource, MapPoint, float> {
 
  private:
   struct Workspace;
-  bool fail(const std::string& why, const Matrix4& guess);
+  bool fail(RegistrationFailure reason, const std::string& why, const Matrix4& guess);
   bool iterate(Workspace& ws, Eigen::Isometry3d& pose, int iteration, const Matrix4& guess);
   bool computeWeights(Workspace& ws, int iteration);
 

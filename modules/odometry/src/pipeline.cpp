@@ -167,7 +167,11 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   const bool startup = !velocity_known_ && o.startup_max_speed > 0.0;
   Registration outcome = startup ? registerAtStartup(source, prediction, frame, result)
                                  : registerFrom(source, prediction, prediction, normalRun(), frame, result);
-  if (o.recovery && poorlySupported(outcome, prediction, source.size(), result)) {
+  // With no recent frames to compare with (the first registration, after a map reset), a wrong minimum
+  // cannot look poorly supported: RELLIS-3D's frame against itself, 1 m / 15 deg off, converges 1 m off
+  // with 60 iterations. Searching then costs one search per start and never replaces a result that
+  // fits better.
+  if (o.recovery && (!velocity_known_ || poorlySupported(outcome, prediction, source.size(), result))) {
     const FrameResult primary_result = result;
     outcome =
         searchHypotheses(source, prediction, hypotheses(prediction, false), outcome, primary_result, frame, result);

@@ -20,9 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using swicp::io::Sequence;
 
-const fs::path kData = SWICP_SHARED_DATA_DIR;
-
-#define REQUIRE_DATA(relative) SWICP_REQUIRE_SHARED_DATA(relative)
+const fs::path& kData = swicp::test::kSharedData;
 
 std::vector<char> rawBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -30,7 +28,7 @@ std::vector<char> rawBytes(const fs::path& file) {
 }
 
 TEST(RealData, FirstKittiScanHas124668PointsInSaneRanges) {
-  REQUIRE_DATA("kitti_hdl64_6frames/sequences/00");
+  SWICP_REQUIRE_SHARED_DATA("kitti_hdl64_6frames/sequences/00");
   const Sequence seq = Sequence::open(kData / "kitti_hdl64_6frames/sequences/00");
   EXPECT_EQ(seq.layout(), swicp::io::Layout::kitti);
   EXPECT_EQ(seq.size(), 6U);
@@ -58,7 +56,7 @@ TEST(RealData, FirstKittiScanHas124668PointsInSaneRanges) {
 }
 
 TEST(RealData, KittiCalibTrIsThePublishedSequence00Value) {
-  REQUIRE_DATA("kitti_hdl64_6frames/sequences/00/calib.txt");
+  SWICP_REQUIRE_SHARED_DATA("kitti_hdl64_6frames/sequences/00/calib.txt");
   const Eigen::Isometry3d Tr = swicp::io::readCalibTr(kData / "kitti_hdl64_6frames/sequences/00/calib.txt");
   Eigen::Matrix<double, 3, 4> expected;
   expected << 4.276802385584e-04, -9.999672484946e-01, -8.084491683471e-03, -1.198459927713e-02, -7.210626507497e-03,
@@ -71,7 +69,7 @@ TEST(RealData, KittiCalibTrIsThePublishedSequence00Value) {
 }
 
 TEST(RellisFrame, Has131072PointsAndTheLabelHistogramOfTheRawFile) {
-  REQUIRE_DATA("rellis3d_frame104/sequences/00000");
+  SWICP_REQUIRE_SHARED_DATA("rellis3d_frame104/sequences/00000");
   const fs::path dir = kData / "rellis3d_frame104/sequences/00000";
   const Sequence seq = Sequence::open(dir);
   EXPECT_EQ(seq.ontology(), "rellis3d") << "velodyne/ + labels/ repacking, recognised by the folder name";
@@ -102,7 +100,7 @@ TEST(RellisFrame, Has131072PointsAndTheLabelHistogramOfTheRawFile) {
 }
 
 TEST(SemanticKittiTiny, LabelsDecodeToTheSixIdsAndPointsOccurInTheFullScan) {
-  REQUIRE_DATA("semantickitti_tiny50/sequences/00");
+  SWICP_REQUIRE_SHARED_DATA("semantickitti_tiny50/sequences/00");
   const Sequence tiny = Sequence::open(kData / "semantickitti_tiny50/sequences/00");
   EXPECT_EQ(tiny.ontology(), "semantickitti");
   ASSERT_TRUE(tiny.hasLabels());
@@ -115,7 +113,7 @@ TEST(SemanticKittiTiny, LabelsDecodeToTheSixIdsAndPointsOccurInTheFullScan) {
   EXPECT_EQ(map.byId(50)->name, "building");
   EXPECT_EQ(map.byId(70)->name, "vegetation");
 
-  REQUIRE_DATA("kitti_hdl64_6frames/sequences/00/velodyne/000000.bin");
+  SWICP_REQUIRE_SHARED_DATA("kitti_hdl64_6frames/sequences/00/velodyne/000000.bin");
   const std::vector<char> full = rawBytes(kData / "kitti_hdl64_6frames/sequences/00/velodyne/000000.bin");
   std::unordered_set<std::string> records;
   for (std::size_t i = 0; i + 16 <= full.size(); i += 16) records.emplace(full.data() + i, 16);
@@ -128,7 +126,7 @@ TEST(SemanticKittiTiny, LabelsDecodeToTheSixIdsAndPointsOccurInTheFullScan) {
 }
 
 TEST(KittiGroundTruth, Sequence00Has4541PosesAndAllElevenParse) {
-  REQUIRE_DATA("kitti_gt_poses/00.txt");
+  SWICP_REQUIRE_SHARED_DATA("kitti_gt_poses/00.txt");
   const auto poses = swicp::io::readKittiPoses(kData / "kitti_gt_poses/00.txt");
   ASSERT_EQ(poses.size(), 4541U);
   EXPECT_TRUE(poses[0].isApprox(Eigen::Isometry3d::Identity(), 1e-6)) << "KITTI trajectories start at identity";

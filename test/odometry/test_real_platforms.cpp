@@ -32,9 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kData = SWICP_SHARED_DATA_DIR;
-
-#define REQUIRE_DATA(relative) SWICP_REQUIRE_SHARED_DATA(relative)
+const fs::path& kData = swicp::test::kSharedData;
 
 struct FrameErrors {
   std::vector<double> translation;     // m, per frame pair
@@ -96,7 +94,7 @@ void report(const std::string& name, const FrameErrors& e) {
 // 0.17 deg, max 8 cm; the reference agrees with a neighbouring-pair ICP to 3.6 cm / 0.21 deg, so that is
 // the floor any method meets here. Bound: no worse than before, with a 1 cm / 0.03 deg margin.
 TEST(RealPlatforms, NuscenesCarAt2HzTracksAsBefore) {
-  REQUIRE_DATA("real_nuscenes_2hz");
+  SWICP_REQUIRE_SHARED_DATA("real_nuscenes_2hz");
   const RealRun run = runDefaults("real_nuscenes_2hz");
   report("real_nuscenes_2hz", run.errors);
   EXPECT_EQ(run.rejected_small_steps, 0U);
@@ -159,7 +157,7 @@ FrameErrors where(const FrameErrors& e, const std::vector<double>& agreement, do
 // Issue #9's bounds: median <= 5 cm / 0.15 deg, 95 % within 0.5 m, no frame with a step <= 20 m rejected.
 TEST(RealPlatforms, OusterKeyframesAtIrregularIntervalsWhereTheReferenceAgreesWithTheScans) {
   constexpr std::size_t kEnd = 167;
-  REQUIRE_DATA("real_ouster_riverside_keyframes");
+  SWICP_REQUIRE_SHARED_DATA("real_ouster_riverside_keyframes");
   const RealRun run = runDefaults("real_ouster_riverside_keyframes", kEnd);
   report("real_ouster_riverside_keyframes [0, 167)", run.errors);
   const FrameErrors agreed = where(run.errors, referenceAgreement("real_ouster_riverside_keyframes", kEnd), 0.3);
@@ -176,7 +174,7 @@ TEST(RealPlatforms, OusterKeyframesAtIrregularIntervalsWhereTheReferenceAgreesWi
 // turn puts 1.4 m sideways, whose rms residual rises 1.8x). Issue #9's bounds: median <= 5 cm /
 // 0.25 deg, worst frame <= 1 m / 10 deg; 95 % of frames within 10 cm (measured 4.4 cm).
 TEST(RealPlatforms, HandheldLivoxKeyframes) {
-  REQUIRE_DATA("real_livox_hku_keyframes");
+  SWICP_REQUIRE_SHARED_DATA("real_livox_hku_keyframes");
   const RealRun run = runDefaults("real_livox_hku_keyframes");
   report("real_livox_hku_keyframes", run.errors);
   EXPECT_EQ(run.rejected_small_steps, 0U);
@@ -220,7 +218,7 @@ std::vector<double> kittiStepsPerFrame(const std::vector<std::size_t>& order) {
 // must land every step inside that band, widened by 1 cm: measured 0.686-0.746 forwards and backwards,
 // and one stride-3 step (2 -> 5) at 0.764 m/frame (docs/results.md).
 TEST(RealPlatforms, KittiScansForwardStridedAndReversedStayInThePeersBand) {
-  REQUIRE_DATA("kitti_hdl64_6frames/sequences/00");
+  SWICP_REQUIRE_SHARED_DATA("kitti_hdl64_6frames/sequences/00");
   const std::vector<std::vector<std::size_t>> orders = {{0, 1, 2, 3, 4, 5}, {0, 2, 4}, {1, 3, 5}, {0, 3}, {2, 5},
                                                         {5, 4, 3, 2, 1, 0}};
   for (const auto& order : orders) {
@@ -242,7 +240,7 @@ TEST(RealPlatforms, KittiScansForwardStridedAndReversedStayInThePeersBand) {
 // the median to 1 cm and every trial to 1.5 cm / 0.1 deg (the gap, and what closes it at what cost, in
 // docs/results.md).
 TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
-  REQUIRE_DATA("rellis3d_frame104/sequences/00000");
+  SWICP_REQUIRE_SHARED_DATA("rellis3d_frame104/sequences/00000");
   const auto sequence = swicp::io::Sequence::open(kData / "rellis3d_frame104/sequences/00000");
   const swicp::io::Scan scan = sequence.readScan(0);
   std::mt19937 rng(104);

@@ -45,7 +45,7 @@ set(_package_dir "${CMAKE_CURRENT_BINARY_DIR}/swicp")
 # NO_EXTRAS: no LTO (the swicp libraries it links are not LTO objects; it only made the link slow).
 pybind11_add_module(swicp_python MODULE NO_EXTRAS
   src/module.cpp src/errors.cpp src/arrays.cpp src/config.cpp src/weight_callback.cpp src/odometry.cpp
-  src/registration.cpp src/datasets.cpp src/metrics.cpp src/sim.cpp)
+  src/registration.cpp src/datasets.cpp src/metrics.cpp src/sim.cpp src/pseudo_classes.cpp)
 swicp_target_options(swicp_python)
 target_link_libraries(swicp_python PRIVATE swicp::odometry swicp::sim swicp::eval swicp::io swicp::registration
                                            swicp::weighting swicp::core)

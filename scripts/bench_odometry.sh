@@ -51,4 +51,16 @@ for seq in "${sequences[@]}"; do
     done
   done
 done
+# The geometric pseudo-classes' cost (issue: <= 15 % of a frame): the same sequence with the scan's
+# labels replaced by pseudo-classes, against the same stages without them, CPU medians as a ratio.
+cpu_median() {
+  python3 -c "import csv,sys,statistics;print(statistics.median(float(r['cpu_ms']) for r in list(csv.DictReader(open(sys.argv[1])))[1:]))" "$1"
+}
+"${ODO}" --sequence "${SEQ}" --config "${ROOT}/configs/geometric/uniform.ini" --output "${OUT}/pseudo_off" --quiet \
+  --set odometry.pseudo_classes=false >/dev/null
+"${ODO}" --sequence "${SEQ}" --config "${ROOT}/configs/geometric/uniform.ini" --output "${OUT}/pseudo_on" --quiet \
+  --set odometry.pseudo_classes_on_labelled=true >/dev/null
+off=$(cpu_median "${OUT}/pseudo_off/frames.csv")
+on=$(cpu_median "${OUT}/pseudo_on/frames.csv")
+python3 -c "import sys;a,b=map(float,sys.argv[1:]);print(f'pseudo-classes: cpu median {b:.1f} ms vs {a:.1f} ms without, ratio {b/a:.3f}')" "${off}" "${on}"
 echo "after: $(uptime | sed 's/.*load average/load average/')"

@@ -28,6 +28,7 @@ void bindRegistration(py::module_& m);
 void bindDatasets(py::module_& m);
 void bindMetrics(py::module_& m);
 void bindSim(py::module_& m);
+void bindPseudoClasses(py::module_& m);
 
 // --- arrays.cpp ---------------------------------------------------------------------------------------
 

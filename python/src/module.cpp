@@ -9,4 +9,5 @@ PYBIND11_MODULE(_swicp, m) {
   swicp::python::bindDatasets(m);
   swicp::python::bindMetrics(m);
   swicp::python::bindSim(m);
+  swicp::python::bindPseudoClasses(m);
 }

@@ -68,6 +68,7 @@ class Odometry {
       stages = WeightPipeline::fromConfig(loaded_.doc, LabelMap::builtin(loaded_.ontology), plugin_dirs_);
     }
     pipeline_ = std::make_unique<odometry::OdometryPipeline>(config_, std::move(stages), threads_);
+    pipeline_->setOntology(LabelMap::builtin(loaded_.ontology));
     if (python_weights_) pipeline_->setWeightFunction(python_weights_->function());
     if (initial_pose_) pipeline_->setInitialPose(*initial_pose_);
     poses_.clear();

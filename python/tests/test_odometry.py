@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import swicp
-from conftest import DEFAULT_CONFIG, run_app
+from conftest import DEFAULT_CONFIG, run_app, shared
 
 
 def run_python(dataset, **kwargs):
@@ -153,3 +153,42 @@ def test_exception_in_weight_function_reaches_register_frame(small_sequence):
     with pytest.raises(Boom, match="policy bug"):
         odometry.register_frame(frames[1].points)
     assert len(odometry) == 2 and odometry.last_frame["fallback_reason"] == "weight_error"
+
+
+def _rotation(rotvec):
+    angle = np.linalg.norm(rotvec)
+    k = np.array([[0, -rotvec[2], rotvec[1]], [rotvec[2], 0, -rotvec[0]], [-rotvec[1], rotvec[0], 0]]) / angle
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+
+
+def test_first_registration_searches_even_when_icp_converges_to_a_wrong_minimum():
+    # The RELLIS-3D frame against itself from 0.99 m / 14.8 deg: with 60 iterations ICP from the standing
+    # start converges 1.0 m / 9.4 deg off. With no recent frames to compare with, that result cannot
+    # look poorly supported; the first registration therefore always runs the recovery search.
+    frame = swicp.datasets.open(shared("rellis3d_frame104/sequences/00000"))[0]
+    offset = np.eye(4)
+    offset[:3, :3] = _rotation(np.array([0.1883, -0.0915, 0.1521]))
+    offset[:3, 3] = [-0.271, -0.746, 0.586]
+    to_sensor = np.linalg.inv(offset)
+    moved = (frame.points[:, :3].astype(np.float64) @ to_sensor[:3, :3].T + to_sensor[:3, 3]).astype(np.float32)
+    odo = swicp.Odometry(str(DEFAULT_CONFIG.parent.parent / "rellis3d" / "default.ini"),
+                         {"registration.max_iterations": "60"})
+    odo.register_frame(frame.points, frame.labels, frame.probs)
+    error = to_sensor @ odo.register_frame(moved, frame.labels, frame.probs)
+    assert np.linalg.norm(error[:3, 3]) < 0.02, odo.last_frame["hypothesis"]
+
+
+def test_pseudo_classes_label_a_cloud_with_the_ontologys_classes():
+    rng = np.random.default_rng(5)
+    ground = np.c_[rng.uniform(-10, 10, (4000, 2)), rng.normal(0, 0.005, 4000)]
+    wall = np.c_[np.full(2000, 6.0) + rng.normal(0, 0.005, 2000), rng.uniform(-8, 8, 2000), rng.uniform(0, 5, 2000)]
+    points = np.vstack([ground, wall]).astype(np.float32)
+    labels, probs = swicp.pseudo_classes(points, 0.3)
+    assert labels.shape == (6000,) and labels.dtype == np.uint32 and probs.dtype == np.float32
+    assert np.mean(labels[:4000] == 40) > 0.8  # road
+    assert np.mean(labels[4000:] == 50) > 0.8  # building
+    assert np.all((probs >= 0.5) & (probs <= 0.95))
+    with pytest.raises(ValueError):
+        swicp.pseudo_classes(points, 0.0)
+    rellis, _ = swicp.pseudo_classes(points, 0.3, "rellis3d")
+    assert np.mean(rellis[:4000] == 10) > 0.8  # asphalt

@@ -106,6 +106,13 @@ const std::vector<Binding>& bindings() {
        SWICP_FIELD(odometry.reset_after_failures)},
       {"odometry", "save_map", 0, 1, "write the final local map to OUT/map.pcd (same as --save-map)",
        SWICP_FIELD(odometry.save_map)},
+      {"odometry", "pseudo_classes", 0, 1,
+       "scans without labels get geometric pseudo-classes (ground, structure, pole, scatter) so the class "
+       "weights act on them (docs/pseudo_classes.md)",
+       SWICP_FIELD(odometry.pseudo_classes)},
+      {"odometry", "pseudo_classes_on_labelled", 0, 1,
+       "with pseudo_classes: also scans that carry labels, whose labels the pseudo-classes replace",
+       SWICP_FIELD(odometry.pseudo_classes_on_labelled)},
       {"registration", "max_iterations", 1, 1000, "ICP iterations per frame", SWICP_FIELD(registration.max_iterations)},
       {"registration", "translation_epsilon", 0.0, 1.0, "stop when the translation update is below this (m)",
        SWICP_FIELD(registration.translation_epsilon)},

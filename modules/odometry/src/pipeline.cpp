@@ -53,6 +53,7 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
   icp_.setStepsPerIteration(r.steps_per_iteration);
   // The pipeline applies its own (configurable) minimum; let the registration run down to 6 (a 6-DoF solve).
   icp_.setMinimumCorrespondences(6);
+  if (config_.odometry.pseudo_classes) pseudo_classes_.emplace(LabelMap::builtin("semantickitti"));
   if (weights_) {
     icp_.setWeightFunction([this](const swicp_weight_batch& batch, float* out, std::string& error) {
       return weights_->compute(batch, out, error);
@@ -61,6 +62,10 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
 }
 
 OdometryPipeline::~OdometryPipeline() = default;
+
+void OdometryPipeline::setOntology(const LabelMap& labels) {
+  if (config_.odometry.pseudo_classes) pseudo_classes_.emplace(labels);
+}
 
 void OdometryPipeline::setInitialPose(const Eigen::Isometry3d& pose) { pose_ = pose, last_registered_ = pose; }
 
@@ -89,6 +94,10 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
   } else {
     subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, scale.map_voxel);
     correctVerticalAngle(subsets.map_points, o.vertical_angle_correction);  // on the subset only: cheaper
+  }
+  // Before the registration subset is taken, so the map and ICP see the same labels.
+  if (pseudo_classes_ && (o.pseudo_classes_on_labelled || !hasLabels(subsets.map_points))) {
+    pseudo_classes_->classify(subsets.map_points, scale.map_voxel);
   }
   subsets.source = voxelDownsample(subsets.map_points, scale.registration_voxel);
   return subsets;
@@ -169,8 +178,8 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
                                  : registerFrom(source, prediction, prediction, normalRun(), frame, result);
   // With no recent frames to compare with (the first registration, after a map reset), a wrong minimum
   // cannot look poorly supported: RELLIS-3D's frame against itself, 1 m / 15 deg off, converges 1 m off
-  // with 60 iterations. Searching then costs one search per start and never replaces a result that
-  // fits better.
+  // with 60 iterations. The search costs one run per start and keeps the primary result unless a
+  // hypothesis fits clearly better.
   if (o.recovery && (!velocity_known_ || poorlySupported(outcome, prediction, source.size(), result))) {
     const FrameResult primary_result = result;
     outcome =

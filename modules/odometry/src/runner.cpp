@@ -110,6 +110,7 @@ RunSummary runSequence(const RunOptions& options) {
 
   const FrameConvention convention{sequence.calibTr()};
   OdometryPipeline pipeline(config, std::move(weights), options.threads);
+  pipeline.setOntology(labels);
   const auto& gt = sequence.groundTruth();
   if (gt) pipeline.setInitialPose(convention.toLidar((*gt)[options.start]));
   const auto& times = sequence.times();

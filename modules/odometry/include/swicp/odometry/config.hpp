@@ -45,6 +45,8 @@ struct OdometrySettings {
   bool degenerate_fallback = false;         // degenerate frames: prediction instead of the partial solution
   int reset_after_failures = 10;            // consecutive rejected frames after which the map restarts
   bool save_map = false;                    // write map.pcd at the end of the run
+  bool pseudo_classes = false;              // label scans that carry no labels by local geometry (pseudo_classes.hpp)
+  bool pseudo_classes_on_labelled = false;  // ... and replace the labels of scans that carry them
 };
 
 /// The ICP loop (translated into SemanticICP setters by the pipeline).

@@ -23,6 +23,7 @@
 #include "swicp/odometry/frame_result.hpp"
 #include "swicp/odometry/motion.hpp"
 #include "swicp/odometry/preprocess.hpp"
+#include "swicp/odometry/pseudo_classes.hpp"
 #include "swicp/odometry/scan_scale.hpp"
 #include "swicp/registration/semantic_icp.hpp"
 #include "swicp/weighting/weight_pipeline.hpp"
@@ -46,6 +47,10 @@ class OdometryPipeline {
   /// Time since the previous frame (s), for the prediction and deskewing; the config's scan_period
   /// until set. Call before each process() when frame times are known (times.txt, timestamps).
   void setFramePeriod(double seconds);
+
+  /// The dataset's ontology, whose classes the geometric pseudo-classes become (odometry.pseudo_classes);
+  /// SemanticKITTI's until set.
+  void setOntology(const LabelMap& labels);
 
   /// Registers one scan (sensor frame) and returns what happened; never throws for bad geometry.
   FrameResult process(const Cloud& scan, std::size_t frame);
@@ -129,6 +134,7 @@ class OdometryPipeline {
 
   OdometryConfig config_;
   std::optional<WeightPipeline> weights_;
+  std::optional<PseudoClassifier> pseudo_classes_;  // set when odometry.pseudo_classes is on
   std::shared_ptr<map::VoxelMap> map_;
   SemanticICP<ScanPoint> icp_;
   ConstantVelocityModel velocity_;

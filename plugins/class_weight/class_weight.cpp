@@ -1,6 +1,11 @@
 // lambda (paper): one weight per semantic class, by name. Resolution for a class: its `class.<name>`
 // key if given, else its category's `category.<name>` key, else `default`. Ids outside the ontology
 // take the void category's weight. By default the scan point's label decides (lambda(label_scan)).
+// label_source = map uses the map point's fused label; both takes the smaller of the two weights. Min,
+// not product: where the labels agree a class keeps exactly its own weight (a product would square
+// vegetation's 0.4 to 0.16), and where they disagree the doubtful side decides, so a moving car's
+// trail left in the map is suppressed even when the scan now sees road there.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -19,7 +24,8 @@ class ClassWeight {
  public:
   static constexpr std::array<swicp_param_doc, 4> kParams = {{
       {"default", "1", "[0, 1000]", "weight of classes whose class and category are not listed"},
-      {"label", "scan", "scan|map", "whose label selects the weight: the scan point's (paper) or the map point's"},
+      {"label_source", "scan", "scan|map|both",
+       "whose label selects the weight: the scan point's (paper), the map point's, or both (the smaller weight)"},
       {"class.<name>", "", "[0, 1000]", "weight of one class, e.g. class.car = 0.2 (names from the ontology)"},
       {"category.<name>", "", "[0, 1000]",
        "weight of every class of a category not listed by class (structure, road, ground, vegetation, vehicle, "
@@ -44,7 +50,8 @@ class ClassWeight {
       return by_category[categoryIndex(category)].value_or(fallback);
     };
     auto policy = std::make_unique<ClassWeight>();
-    policy->use_map_label_ = p.text("label") == "map";
+    const std::string source = p.text("label_source");
+    policy->source_ = source == "map" ? Source::map : source == "both" ? Source::both : Source::scan;
     policy->unknown_weight_ = static_cast<float>(categoryWeight("void"));
     policy->table_ = ontology.tableById<float>(policy->unknown_weight_, [&](const LabelEntry& label) {
       return static_cast<float>(by_class[label.id].value_or(categoryWeight(label.category)));
@@ -53,9 +60,12 @@ class ClassWeight {
   }
 
   void compute(const swicp_weight_batch& batch, float* weights) const {
-    const std::uint32_t* labels = use_map_label_ ? batch.target_label : batch.source_label;
-    for (std::size_t i = 0; i < batch.count; ++i)
-      weights[i] = swicp::plugin::lookup(table_, labels[i], unknown_weight_);
+    const auto weightOf = [&](std::uint32_t label) { return swicp::plugin::lookup(table_, label, unknown_weight_); };
+    for (std::size_t i = 0; i < batch.count; ++i) {
+      const float scan = weightOf(batch.source_label[i]);
+      const float map = weightOf(batch.target_label[i]);
+      weights[i] = source_ == Source::scan ? scan : source_ == Source::map ? map : std::min(scan, map);
+    }
   }
 
  private:
@@ -73,7 +83,8 @@ class ClassWeight {
     return value;
   }
 
-  bool use_map_label_ = false;
+  enum class Source { scan, map, both };
+  Source source_ = Source::scan;
   float unknown_weight_ = 1.0F;
   std::vector<float> table_;
 };

@@ -2,6 +2,7 @@
 // parts have known shapes, the pipeline switch, and the accuracy on the labelled RELLIS-3D frame.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <random>
 
@@ -183,6 +184,22 @@ TEST(PseudoClassifier, RellisFrameFlatGroundAndVegetationAgreeWithTheLabels) {
   ASSERT_GT(vegetation_said, 500);
   EXPECT_GT(double(flat_hit) / flat_truth, 0.8);
   EXPECT_GT(double(vegetation_right) / vegetation_said, 0.85);
+}
+
+TEST(GeometricConfigs, EveryOneTurnsPseudoClassesOnAndBuildsItsWeights) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(SWICP_SOURCE_DIR) / "configs" / "geometric")) {
+    if (entry.path().extension() != ".ini") continue;
+    SCOPED_TRACE(entry.path().string());
+    const swicp::IniDocument doc = swicp::IniDocument::load(entry.path());
+    EXPECT_TRUE(swicp::odometry::parseConfig(doc).odometry.pseudo_classes);
+    const auto ontology = doc.get("dataset", "ontology");
+    ASSERT_TRUE(ontology.has_value());
+    EXPECT_NO_THROW(swicp::WeightPipeline::fromConfig(doc, swicp::LabelMap::builtin(*ontology)));
+    ++count;
+  }
+  EXPECT_GE(count, 3);  // uniform and at least two weightings
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ float weightOf(WeightPipeline& pipeline, std::uint32_t label) {
 
 TEST(ShippedConfigs, AllLoadAndGiveFiniteNonNegativeWeights) {
   const auto files = shippedConfigs();
-  ASSERT_EQ(files.size(), 12U) << "expected 6 configs per dataset";
+  ASSERT_EQ(files.size(), 14U) << "expected 7 configs per dataset";
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     const IniDocument config = IniDocument::load(file);
@@ -118,6 +118,30 @@ TEST(ShippedConfigs, UniformIsClassBlindAndHardFilterRemovesMovingClasses) {
       IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/rellis3d/hard_filter.ini"), labels("rellis3d"));
   EXPECT_EQ(weightOf(hard_offroad, 17), 0.0F);  // person
   EXPECT_GT(weightOf(hard_offroad, 4), 0.0F);   // tree
+}
+
+/// Weight of a stable, perfectly matched correspondence whose scan and map labels differ.
+float weightOf(WeightPipeline& pipeline, std::uint32_t scan_label, std::uint32_t map_label) {
+  BatchData batch;
+  for (int i = 0; i < 9; ++i) batch.add(Correspondence{40, 1.0F, 40, 1.0F, 0.01F * static_cast<float>(i % 3), 20});
+  batch.add(Correspondence{scan_label, 1.0F, map_label, 1.0F, 0.0F, 20});
+  std::vector<float> w(batch.size());
+  std::string error;
+  EXPECT_TRUE(pipeline.compute(batch.view(), w.data(), error)) << error;
+  return w.back();
+}
+
+TEST(ShippedConfigs, MapAwarePresetClearsDynamicTrailsAndKeepsParkedCarsSoft) {
+  auto map_aware = WeightPipeline::fromConfig(
+      IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/semantickitti/map_aware.ini"), labels("semantickitti"));
+  auto preset_c = WeightPipeline::fromConfig(
+      IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/semantickitti/preset_c.ini"), labels("semantickitti"));
+  EXPECT_EQ(weightOf(map_aware, 40, 252), 0.0F);  // road now, a moving car's trail in the map
+  EXPECT_GT(weightOf(preset_c, 40, 252), 0.0F);   // lambda(label_scan) alone keeps it
+  EXPECT_EQ(weightOf(map_aware, 252), 0.0F);      // a moving car in the scan
+  EXPECT_GT(weightOf(map_aware, 10), 0.0F);       // a parked car: intermediate
+  EXPECT_LT(weightOf(map_aware, 10), weightOf(map_aware, 50));
+  EXPECT_FLOAT_EQ(weightOf(map_aware, 70), weightOf(preset_c, 70));  // agreeing labels: preset C's weight
 }
 
 }  // namespace

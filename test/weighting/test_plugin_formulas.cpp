@@ -158,13 +158,12 @@ TEST(ClassWeightPlugin, MapLabelSourceUsesTargetLabel) {
 }
 
 TEST(ClassWeightPlugin, BothLabelSourcesTakeTheSmallerWeight) {
-  DirectPolicy policy("class_weight",
-                      {{"class.car", "0.25"}, {"category.structure", "1.5"}, {"label_source", "both"}});
+  DirectPolicy policy("class_weight", {{"class.car", "0.25"}, {"category.structure", "1.5"}, {"label_source", "both"}});
   const auto w = policy.compute(BatchData({labelled(kRoad, 1, kCar), labelled(kCar, 1, kRoad),
                                            labelled(kBuilding, 1, kBuilding), labelled(kCar, 1, kCar)}));
   EXPECT_FLOAT_EQ(w[0], 0.25F);  // a car's trail in the map, road in the scan
   EXPECT_FLOAT_EQ(w[1], 0.25F);
-  EXPECT_FLOAT_EQ(w[2], 1.5F);   // agreeing labels keep their class's own weight (min, not product)
+  EXPECT_FLOAT_EQ(w[2], 1.5F);  // agreeing labels keep their class's own weight (min, not product)
   EXPECT_FLOAT_EQ(w[3], 0.25F);
 }
 

@@ -9,10 +9,13 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
 else  # an exported tree without .git
   mapfile -t files < <(find modules plugins apps test bench fuzz python examples -name '*.cpp' -o -name '*.hpp' -o -name '*.h')
 fi
+# One clang-format process for every file (one per file took seconds): it names each violation
+# "file:line:col: error: ...", so the files that differ are the distinct names in front.
 unformatted=()
-for f in "${files[@]}"; do
-  clang-format --dry-run --Werror "${f}" 2>/dev/null || unformatted+=("${f}")
-done
+if ! report=$(clang-format --dry-run --Werror --ferror-limit=1 "${files[@]}" 2>&1); then
+  mapfile -t unformatted < <(grep -oE '^[^:]+:[0-9]+:[0-9]+: error' <<<"${report}" | cut -d: -f1 | sort -u)
+  [ "${#unformatted[@]}" -gt 0 ] || { echo "check_format.sh: clang-format failed: ${report}" >&2; exit 2; }
+fi
 if [ "${#unformatted[@]}" -gt 0 ]; then
   echo "check_format.sh: ${#unformatted[@]} file(s) differ from .clang-format:" >&2
   printf '  %s\n' "${unformatted[@]}" >&2

@@ -164,26 +164,39 @@ std::vector<LocalGeometry> PseudoClassifier::describe(const Cloud& points, doubl
   // First and second moments per cell, then one covariance per occupied cell from its 3 x 3 x 3 block:
   // every point of a cell shares its shape. A per-point radius search cost a third of a KITTI frame.
   const double inverse = 1.0 / (kCellInSpacings * spacing);
-  map::VoxelTable<Moments> cells;
-  for (const ScanPoint& p : points) cells[cellOf(p, inverse)].add(p.getVector3fMap().cast<double>());
-  map::VoxelTable<LocalGeometry> shapes;
-  for (const auto& item : cells) {
+  map::VoxelTable<std::uint32_t> cell_index;  // cell -> index into `moments`
+  std::vector<Moments> moments;
+  std::vector<map::VoxelKey> keys;
+  std::vector<std::uint32_t> cell_of_point(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const map::VoxelKey key = cellOf(points[i], inverse);
+    const std::size_t before = cell_index.size();
+    std::uint32_t& index = cell_index[key];
+    if (cell_index.size() != before) {  // a new cell
+      index = static_cast<std::uint32_t>(moments.size());
+      moments.emplace_back();
+      keys.push_back(key);
+    }
+    moments[index].add(points[i].getVector3fMap().cast<double>());
+    cell_of_point[i] = index;
+  }
+  std::vector<LocalGeometry> shapes(moments.size());
+  for (std::size_t c = 0; c < moments.size(); ++c) {
     Moments block;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const Moments* m = cells.find({item.first.x + dx, item.first.y + dy, item.first.z + dz});
-          if (m != nullptr) block.merge(*m);
+          const std::uint32_t* n = cell_index.find({keys[c].x + dx, keys[c].y + dy, keys[c].z + dz});
+          if (n != nullptr) block.merge(moments[*n]);
         }
       }
     }
-    LocalGeometry& shape = shapes[item.first];
-    shape.neighbours = block.count;
-    if (block.count >= kMinNeighbours) shape = shapeOf(block.covariance(), block.count);
+    shapes[c].neighbours = block.count;
+    if (block.count >= kMinNeighbours) shapes[c] = shapeOf(block.covariance(), block.count);
   }
   const std::vector<double> heights = groundHeights(points, std::clamp(kGroundCellInSpacings * spacing, 1.0, 4.0));
   for (std::size_t i = 0; i < points.size(); ++i) {
-    out[i] = *shapes.find(cellOf(points[i], inverse));
+    out[i] = shapes[cell_of_point[i]];
     out[i].height_above_ground = heights[i];
   }
   return out;

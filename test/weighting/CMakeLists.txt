@@ -22,7 +22,7 @@ set(builtin_plugins swicp_plugin_stability swicp_plugin_robust_kernel swicp_plug
 
 swicp_add_test(test_weighting
   SOURCES test_batch.cpp test_plugin_formulas.cpp test_loader.cpp test_pipeline.cpp test_helpers.cpp
-          test_configs.cpp test_docs.cpp
+          test_configs.cpp test_docs.cpp test_adaptive_class_weight.cpp
   LIBS swicp::weighting ${CMAKE_DL_LIBS})
 target_compile_definitions(test_weighting PRIVATE SWICP_TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(test_weighting ${test_plugins} ${builtin_plugins})

@@ -32,6 +32,8 @@ swicp_weight_batch BatchData::view() const {
   swicp_weight_batch batch{};
   batch.struct_size = sizeof(batch);
   batch.count = size();
+  batch.frame = frame_;
+  batch.iteration = iteration_;
   batch.source_xyz = source_xyz_.data();
   batch.target_xyz = target_xyz_.data();
   batch.target_normal = normal_.data();

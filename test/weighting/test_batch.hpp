@@ -28,8 +28,12 @@ class BatchData {
   void add(const Correspondence& c);
   [[nodiscard]] swicp_weight_batch view() const;
   [[nodiscard]] std::size_t size() const { return source_label_.size(); }
+  /// The frame index and ICP iteration the batch claims (both 0 by default).
+  void setFrame(std::uint64_t frame, std::uint32_t iteration = 0) { frame_ = frame, iteration_ = iteration; }
 
  private:
+  std::uint64_t frame_ = 0;
+  std::uint32_t iteration_ = 0;
   std::vector<float> source_xyz_, target_xyz_, normal_, source_probability_, target_probability_, residual_,
       squared_distance_;
   std::vector<std::uint32_t> source_label_, target_label_, observations_;

@@ -40,7 +40,7 @@ float weightOf(WeightPipeline& pipeline, std::uint32_t label) {
 
 TEST(ShippedConfigs, AllLoadAndGiveFiniteNonNegativeWeights) {
   const auto files = shippedConfigs();
-  ASSERT_EQ(files.size(), 14U) << "expected 7 configs per dataset";
+  ASSERT_EQ(files.size(), 16U) << "expected 8 configs per dataset";
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     const IniDocument config = IniDocument::load(file);

@@ -106,7 +106,7 @@ def _markdown(sweep, runs, configs, scenarios, choices, missing, args, out, note
     if comparisons:
         parts.append(f"\n## Against {args.baseline}: paired relative difference of t_err per seed\n")
         parts.append("An improvement is claimed only when the 95 % bootstrap interval lies below zero.\n\n")
-        parts.append(tables.statistics_table(comparisons))
+        parts.append(tables.statistics_table(comparisons, args.baseline))
     if not args.no_plots:
         parts.append(_plots_section(runs, configs, scenarios, choices, args.baseline, out))
     return "\n".join(parts)

@@ -49,9 +49,9 @@ def per_seed_errors(runs, scenario, config):
             if r["job"]["scenario"] == scenario and r["job"]["config"] == config and r["has_segments"]}
 
 
-def statistics_table(comparisons):
-    """comparisons: [(scenario, config, result of stats.compare)]."""
-    lines = ["| scenario | config | seeds | mean Δ t_err vs uniform | bootstrap 95 % CI | signed-rank p | verdict |",
+def statistics_table(comparisons, baseline="uniform"):
+    """comparisons: [(scenario, config, result of stats.compare)] against `baseline`."""
+    lines = [f"| scenario | config | seeds | mean Δ t_err vs {baseline} | bootstrap 95 % CI | signed-rank p | verdict |",
              "|---|---|---|---|---|---|---|"]
     for scenario, config, result in comparisons:
         mean = "n/a" if result["mean"] is None else f"{100 * result['mean']:+.1f} %"

@@ -27,16 +27,20 @@ std::vector<fs::path> shippedConfigs() {
 
 std::string ontologyOf(const IniDocument& config) { return config.get("dataset", "ontology").value_or(""); }
 
-/// Weight of a perfectly matched, stable correspondence (p = 1, r = 0) of one class on both sides.
-float weightOf(WeightPipeline& pipeline, std::uint32_t label) {
+/// Weight of a perfectly matched, stable correspondence (p = 1, r = 0) with these scan and map labels,
+/// among nine road correspondences that give the adaptive robust kernel a scale.
+float weightOf(WeightPipeline& pipeline, std::uint32_t scan_label, std::uint32_t map_label) {
   BatchData batch;
   for (int i = 0; i < 9; ++i) batch.add(Correspondence{40, 1.0F, 40, 1.0F, 0.01F * static_cast<float>(i % 3), 20});
-  batch.add(Correspondence{label, 1.0F, label, 1.0F, 0.0F, 20});
+  batch.add(Correspondence{scan_label, 1.0F, map_label, 1.0F, 0.0F, 20});
   std::vector<float> w(batch.size());
   std::string error;
   EXPECT_TRUE(pipeline.compute(batch.view(), w.data(), error)) << error;
   return w.back();
 }
+
+/// The same with one class on both sides.
+float weightOf(WeightPipeline& pipeline, std::uint32_t label) { return weightOf(pipeline, label, label); }
 
 TEST(ShippedConfigs, AllLoadAndGiveFiniteNonNegativeWeights) {
   const auto files = shippedConfigs();
@@ -118,17 +122,6 @@ TEST(ShippedConfigs, UniformIsClassBlindAndHardFilterRemovesMovingClasses) {
       IniDocument::load(fs::path(SWICP_SOURCE_DIR) / "configs/rellis3d/hard_filter.ini"), labels("rellis3d"));
   EXPECT_EQ(weightOf(hard_offroad, 17), 0.0F);  // person
   EXPECT_GT(weightOf(hard_offroad, 4), 0.0F);   // tree
-}
-
-/// Weight of a stable, perfectly matched correspondence whose scan and map labels differ.
-float weightOf(WeightPipeline& pipeline, std::uint32_t scan_label, std::uint32_t map_label) {
-  BatchData batch;
-  for (int i = 0; i < 9; ++i) batch.add(Correspondence{40, 1.0F, 40, 1.0F, 0.01F * static_cast<float>(i % 3), 20});
-  batch.add(Correspondence{scan_label, 1.0F, map_label, 1.0F, 0.0F, 20});
-  std::vector<float> w(batch.size());
-  std::string error;
-  EXPECT_TRUE(pipeline.compute(batch.view(), w.data(), error)) << error;
-  return w.back();
 }
 
 TEST(ShippedConfigs, MapAwarePresetClearsDynamicTrailsAndKeepsParkedCarsSoft) {

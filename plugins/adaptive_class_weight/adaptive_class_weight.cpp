@@ -47,10 +47,11 @@ class AdaptiveClassWeight {
     const bool by_class = p.text("group") == "class";
     const auto& categories = swicp::plugin::standardCategories();
     // Group ids: categories 0..6 (void last, also for ids outside the ontology), or one per class.
-    policy->unknown_group_ = by_class ? static_cast<std::uint32_t>(ontology.labels().size()) : categoryIndex("void");
+    policy->unknown_group_ =
+        by_class ? static_cast<std::uint32_t>(ontology.labels().size()) : swicp::plugin::categoryIndex("void");
     std::uint32_t next = 0;
     policy->group_of_ = ontology.tableById<std::uint32_t>(policy->unknown_group_, [&](const LabelEntry& label) {
-      return by_class ? next++ : categoryIndex(label.category);
+      return by_class ? next++ : swicp::plugin::categoryIndex(label.category);
     });
     const std::size_t groups = by_class ? ontology.labels().size() + 1 : categories.size();
     policy->scale_.assign(groups, 0.0);
@@ -78,12 +79,6 @@ class AdaptiveClassWeight {
   }
 
  private:
-  static std::uint32_t categoryIndex(const std::string& name) {
-    const auto& names = swicp::plugin::standardCategories();
-    const auto it = std::find(names.begin(), names.end(), name);
-    return static_cast<std::uint32_t>(it == names.end() ? names.size() - 1 : it - names.begin());
-  }
-
   static double median(std::vector<float>& values) {
     const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
     std::nth_element(values.begin(), middle, values.end());

@@ -40,14 +40,14 @@ class ClassWeight {
     std::array<std::optional<double>, 7> by_category;
     for (const auto& [name, value] : p.family("category.")) {
       ontology.requireCategory(name, p.where());
-      by_category[categoryIndex(name)] = number(value);
+      by_category[swicp::plugin::categoryIndex(name)] = number(value);
     }
     std::vector<std::optional<double>> by_class(static_cast<std::size_t>(ontology.maxId()) + 1);
     for (const auto& [name, value] : p.family("class."))
       by_class[ontology.requireClass(name, p.where()).id] = number(value);
 
     const auto categoryWeight = [&](const std::string& category) {
-      return by_category[categoryIndex(category)].value_or(fallback);
+      return by_category[swicp::plugin::categoryIndex(category)].value_or(fallback);
     };
     auto policy = std::make_unique<ClassWeight>();
     const std::string source = p.text("label_source");
@@ -69,13 +69,6 @@ class ClassWeight {
   }
 
  private:
-  static std::size_t categoryIndex(const std::string& name) {
-    const auto& names = swicp::plugin::standardCategories();
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i] == name) return i;
-    }
-    return names.size() - 1;  // "void": requireCategory has already rejected unknown names
-  }
   // The range check already guarantees a finite number in [0, 1000].
   static double number(const std::string& text) {
     double value = 0;

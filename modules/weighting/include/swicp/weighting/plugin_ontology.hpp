@@ -1,8 +1,10 @@
 #pragma once
 // Plugin helpers, ontology: the host's label classes and categories as a policy sees them in create().
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "swicp/weighting/plugin_api.h"
@@ -15,6 +17,13 @@ inline const std::vector<std::string>& standardCategories() {
   static const std::vector<std::string> names = {"structure", "road",    "ground", "vegetation",
                                                  "vehicle",   "dynamic", "void"};
   return names;
+}
+
+/// Index of a category name in standardCategories(); unknown names give void's (the last).
+inline std::uint32_t categoryIndex(std::string_view name) {
+  const auto& names = standardCategories();
+  const auto it = std::find(names.begin(), names.end(), name);
+  return static_cast<std::uint32_t>(it == names.end() ? names.size() - 1 : it - names.begin());
 }
 
 struct LabelEntry {

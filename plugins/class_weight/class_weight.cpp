@@ -61,10 +61,11 @@ class ClassWeight {
 
   void compute(const swicp_weight_batch& batch, float* weights) const {
     const auto weightOf = [&](std::uint32_t label) { return swicp::plugin::lookup(table_, label, unknown_weight_); };
+    // One look-up per correspondence unless both labels count.
+    const std::uint32_t* labels = source_ == Source::map ? batch.target_label : batch.source_label;
     for (std::size_t i = 0; i < batch.count; ++i) {
-      const float scan = weightOf(batch.source_label[i]);
-      const float map = weightOf(batch.target_label[i]);
-      weights[i] = source_ == Source::scan ? scan : source_ == Source::map ? map : std::min(scan, map);
+      const float w = weightOf(labels[i]);
+      weights[i] = source_ == Source::both ? std::min(w, weightOf(batch.target_label[i])) : w;
     }
   }
 

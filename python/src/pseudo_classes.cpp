@@ -11,7 +11,8 @@ namespace {
 
 py::tuple pseudoClasses(const py::object& points, double spacing, const std::string& ontology) {
   if (!(spacing > 0.0)) throw py::value_error("spacing must be > 0 (m), got " + std::to_string(spacing));
-  const py::ssize_t given = py::array::ensure(points) ? py::array::ensure(points).shape(0) : 0;
+  const py::array given_array = py::array::ensure(points);
+  const py::ssize_t given = given_array ? given_array.shape(0) : 0;
   io::Scan scan = scanFromArrays(ScanArrays{points, py::none(), py::none(), py::none()}, "points");
   if (static_cast<py::ssize_t>(scan.size()) != given) {
     throw py::value_error("points: every point must be finite (one label per input row is returned)");

@@ -138,7 +138,7 @@ TEST(KittiMetric, PoseCountMismatchThrows) {
 }
 
 TEST(KittiMetric, RealSequence00AgainstItselfHas3283Segments) {
-  const std::filesystem::path file = std::filesystem::path(SWICP_SHARED_DATA_DIR) / "kitti_gt_poses/00.txt";
+  const std::filesystem::path file = swicp::test::kSharedData / "kitti_gt_poses/00.txt";
   SWICP_REQUIRE_PATH(file);
   const Trajectory gt = swicp::io::readKittiPoses(file);
   const auto metric = swicp::eval::evaluateKitti(gt, gt);

@@ -211,7 +211,7 @@ TEST_F(Runner, PosesAreBitIdenticalAtOneAndTwoThreadsAndAcrossRuns) {
 }
 
 TEST(RunnerRealData, KittiScansMoveLikeOtherIcpImplementations) {
-  const fs::path sequence = fs::path(SWICP_SHARED_DATA_DIR) / "kitti_hdl64_6frames" / "sequences" / "00";
+  const fs::path sequence = swicp::test::kSharedData / "kitti_hdl64_6frames" / "sequences" / "00";
   SWICP_REQUIRE_PATH(sequence);
   RunOptions options;
   options.sequence = sequence;

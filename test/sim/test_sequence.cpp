@@ -98,7 +98,7 @@ TEST(SimSequence, StaleFramesOfALongerRunAreRemoved) {
 }
 
 TEST(SimSequence, TrajectoryReplaysKittiGroundTruth) {
-  const fs::path poses = fs::path(SWICP_SHARED_DATA_DIR) / "kitti_gt_poses" / "00.txt";
+  const fs::path poses = swicp::test::kSharedData / "kitti_gt_poses" / "00.txt";
   SWICP_REQUIRE_PATH(poses);
   SimOptions o = smallOptions("urban", "vlp32", 30);
   o.trajectory = poses;

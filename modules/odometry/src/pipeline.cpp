@@ -53,7 +53,6 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
   icp_.setStepsPerIteration(r.steps_per_iteration);
   // The pipeline applies its own (configurable) minimum; let the registration run down to 6 (a 6-DoF solve).
   icp_.setMinimumCorrespondences(6);
-  if (config_.odometry.pseudo_classes) pseudo_classes_.emplace(LabelMap::builtin("semantickitti"));
   if (weights_) {
     icp_.setWeightFunction([this](const swicp_weight_batch& batch, float* out, std::string& error) {
       return weights_->compute(batch, out, error);
@@ -120,6 +119,8 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   result.frame = frame;
   result.points_in = scan.size();
   if (!scale_) resolveScale(scan);
+  // Without setOntology() the classes are SemanticKITTI's; loaded once, on the first frame.
+  if (config_.odometry.pseudo_classes && !pseudo_classes_) pseudo_classes_.emplace(LabelMap::builtin("semantickitti"));
   const Eigen::Isometry3d predicted_motion = velocity_.predictedMotion(frame_period_);
   const Eigen::Isometry3d prediction = pose_ * predicted_motion;
   const Subsets subsets = preprocess(scan, predicted_motion);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -60,41 +61,63 @@ map::VoxelKey columnOf(const ScanPoint& p, double inverse_cell) {
   return k;
 }
 
+/// The occupied cells of a cloud numbered in first-seen order, and each point's cell number: one hash
+/// look-up per point, after which per-cell data lives in plain vectors.
+struct CellIndex {
+  map::VoxelTable<std::uint32_t> number;  // cell -> its number
+  std::vector<map::VoxelKey> keys;        // number -> cell
+  std::vector<std::uint32_t> of_point;    // point -> its cell's number
+};
+
+template <typename KeyOf>
+CellIndex indexCells(const Cloud& points, KeyOf&& key_of) {
+  CellIndex cells;
+  cells.of_point.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const map::VoxelKey key = key_of(points[i]);
+    const std::size_t before = cells.number.size();
+    std::uint32_t& number = cells.number[key];
+    if (cells.number.size() != before) {  // a new cell
+      number = static_cast<std::uint32_t>(cells.keys.size());
+      cells.keys.push_back(key);
+    }
+    cells.of_point[i] = number;
+  }
+  return cells;
+}
+
 /// Height of the local ground under every point.
 std::vector<double> groundHeights(const Cloud& points, double cell) {
   const double inverse = 1.0 / cell;
-  struct Lowest {
-    float z = std::numeric_limits<float>::infinity();
-  };
-  map::VoxelTable<Lowest> lowest;
-  for (const ScanPoint& p : points) {
-    float& z = lowest[columnOf(p, inverse)].z;
-    z = std::min(z, p.z);
+  const CellIndex columns = indexCells(points, [&](const ScanPoint& p) { return columnOf(p, inverse); });
+  std::vector<float> lowest(columns.keys.size(), std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    lowest[columns.of_point[i]] = std::min(lowest[columns.of_point[i]], points[i].z);
   }
   // Lowest return seen per column, then bounded by the neighbours' ground plus the slope allowance.
-  map::VoxelTable<float> ground;
-  for (const auto& item : lowest) {
-    float g = item.second.z;
+  std::vector<float> ground(lowest);
+  for (std::size_t c = 0; c < columns.keys.size(); ++c) {
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
-        const Lowest* n = lowest.find({item.first.x + dx, item.first.y + dy, 0});
-        if (n != nullptr) g = std::min(g, n->z + static_cast<float>(kMaxGroundSlope * cell));
+        const std::uint32_t* n = columns.number.find({columns.keys[c].x + dx, columns.keys[c].y + dy, 0});
+        if (n != nullptr) ground[c] = std::min(ground[c], lowest[*n] + static_cast<float>(kMaxGroundSlope * cell));
       }
     }
-    ground[item.first] = g;
   }
   std::vector<double> heights(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    heights[i] = static_cast<double>(points[i].z) - static_cast<double>(*ground.find(columnOf(points[i], inverse)));
+    heights[i] = static_cast<double>(points[i].z) - static_cast<double>(ground[columns.of_point[i]]);
   }
   return heights;
 }
 
-LocalGeometry shapeOf(const Eigen::Matrix3d& covariance, int neighbours) {
+/// The shape of a block of points; only its neighbour count when it has too few for a covariance.
+LocalGeometry shapeOf(const Moments& block) {
   LocalGeometry g;
-  g.neighbours = neighbours;
+  g.neighbours = block.count;
+  if (block.count < kMinNeighbours) return g;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(covariance);                              // closed form: a tenth of the iterative solver's time
+  solver.computeDirect(block.covariance());                      // closed form: a tenth of the iterative solver's time
   const Eigen::Vector3d l = solver.eigenvalues().cwiseMax(0.0);  // ascending
   if (!(l(2) > 0.0)) return g;
   g.linearity = (l(2) - l(1)) / l(2);
@@ -117,12 +140,6 @@ std::uint32_t pickClass(const LabelMap& labels, std::initializer_list<std::strin
 }
 
 }  // namespace
-
-std::string_view pseudoClassName(PseudoClass c) {
-  static constexpr std::array<std::string_view, kPseudoClassCount> names = {
-      "smooth_ground", "rough_ground", "structure", "pole", "scatter", "unknown"};
-  return names[static_cast<std::size_t>(c)];
-}
 
 PseudoLabel decide(const LocalGeometry& g, double spacing) {
   if (g.neighbours < kMinNeighbours) return {PseudoClass::unknown, 0.5F};
@@ -164,39 +181,27 @@ std::vector<LocalGeometry> PseudoClassifier::describe(const Cloud& points, doubl
   // First and second moments per cell, then one covariance per occupied cell from its 3 x 3 x 3 block:
   // every point of a cell shares its shape. A per-point radius search cost a third of a KITTI frame.
   const double inverse = 1.0 / (kCellInSpacings * spacing);
-  map::VoxelTable<std::uint32_t> cell_index;  // cell -> index into `moments`
-  std::vector<Moments> moments;
-  std::vector<map::VoxelKey> keys;
-  std::vector<std::uint32_t> cell_of_point(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const map::VoxelKey key = cellOf(points[i], inverse);
-    const std::size_t before = cell_index.size();
-    std::uint32_t& index = cell_index[key];
-    if (cell_index.size() != before) {  // a new cell
-      index = static_cast<std::uint32_t>(moments.size());
-      moments.emplace_back();
-      keys.push_back(key);
-    }
-    moments[index].add(points[i].getVector3fMap().cast<double>());
-    cell_of_point[i] = index;
-  }
+  const CellIndex cells = indexCells(points, [&](const ScanPoint& p) { return cellOf(p, inverse); });
+  std::vector<Moments> moments(cells.keys.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    moments[cells.of_point[i]].add(points[i].getVector3fMap().cast<double>());
   std::vector<LocalGeometry> shapes(moments.size());
   for (std::size_t c = 0; c < moments.size(); ++c) {
     Moments block;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t* n = cell_index.find({keys[c].x + dx, keys[c].y + dy, keys[c].z + dz});
+          const map::VoxelKey& k = cells.keys[c];
+          const std::uint32_t* n = cells.number.find({k.x + dx, k.y + dy, k.z + dz});
           if (n != nullptr) block.merge(moments[*n]);
         }
       }
     }
-    shapes[c].neighbours = block.count;
-    if (block.count >= kMinNeighbours) shapes[c] = shapeOf(block.covariance(), block.count);
+    shapes[c] = shapeOf(block);
   }
   const std::vector<double> heights = groundHeights(points, std::clamp(kGroundCellInSpacings * spacing, 1.0, 4.0));
   for (std::size_t i = 0; i < points.size(); ++i) {
-    out[i] = shapes[cell_of_point[i]];
+    out[i] = shapes[cells.of_point[i]];
     out[i].height_above_ground = heights[i];
   }
   return out;

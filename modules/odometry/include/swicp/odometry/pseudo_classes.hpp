@@ -11,7 +11,6 @@
 // probability says how clear the decision was; C_sem uses it like a network's softmax.
 #include <array>
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,7 +22,6 @@ namespace swicp::odometry {
 
 enum class PseudoClass : std::uint8_t { smooth_ground, rough_ground, structure, pole, scatter, unknown };
 inline constexpr std::size_t kPseudoClassCount = 6;
-std::string_view pseudoClassName(PseudoClass c);
 
 /// What the rules look at, for one point.
 struct LocalGeometry {

@@ -46,8 +46,6 @@ double pcl::Registration<pcl::PointXYZ, swicp::MapPoint, float>::getFitnessScore
 
 namespace swicp {
 
-/// What the last align() did. Eigen-quantities are those of the last iteration's 6×6 system, in the
-/// solver's parameters (L·ω about the source centroid, t): see PointToPlaneSolution.
 /// Why a registration stopped early (its final transformation is then the guess).
 enum class RegistrationFailure {
   none,                     ///< ran to convergence or to the iteration cap (converged tells which)
@@ -60,6 +58,8 @@ enum class RegistrationFailure {
 /// The enum's name as written above ("none", "weight_function", ...).
 const char* registrationFailureName(RegistrationFailure failure);
 
+/// What the last align() did. Eigen-quantities are those of the last iteration's 6×6 system, in the
+/// solver's parameters (L·ω about the source centroid, t): see PointToPlaneSolution.
 struct RegistrationReport {
   int iterations = 0;
   std::size_t correspondences = 0;  ///< positive-weight correspondences of the last iteration

@@ -13,7 +13,7 @@ foreach(_candidate /usr/bin/python3 python3)
   unset(_sweep_probe)
 endforeach()
 
-set(_sweep_suites plan_stats local parallel slurm report)
+set(_sweep_suites plan_stats local parallel slurm report tune)
 foreach(_suite IN LISTS _sweep_suites)
   if(_sweep_python)
     add_test(NAME test_sweep_${_suite}

@@ -20,7 +20,7 @@ def _add_plan_options(p):
     p.add_argument("--threads", type=int, default=1, help="swicp_odometry --threads per job (default 1)")
 
 
-def _add_run_options(p):
+def add_run_options(p):
     p.add_argument("--backend", choices=("local", "parallel", "slurm"), default="local")
     p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                    help="jobs at a time (local/parallel; slurm: array throttle %%K), default nproc")
@@ -50,7 +50,7 @@ def _parser():
     _add_plan_options(p)
     r = commands.add_parser("run", help="run the unfinished jobs")
     r.add_argument("sweep")
-    _add_run_options(r)
+    add_run_options(r)
     j = commands.add_parser("run-job", help="run one job (what the backends' workers call)")
     j.add_argument("sweep")
     j.add_argument("job", help="job id or line index in jobs.jsonl")
@@ -62,7 +62,7 @@ def _parser():
     a = commands.add_parser("all", help="plan, run and report in one command (one table = one command)")
     a.add_argument("sweep")
     _add_plan_options(a)
-    _add_run_options(a)
+    add_run_options(a)
     _add_report_options(a, with_configs=False)
     return parser
 

@@ -96,7 +96,9 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
   }
   // Before the registration subset is taken, so the map and ICP see the same labels.
   if (pseudo_classes_ && (o.pseudo_classes_on_labelled || !hasLabels(subsets.map_points))) {
-    pseudo_classes_->classify(subsets.map_points, scale.map_voxel);
+    // Against a recent scan, from where this one is predicted to be: what stands in its free space moved.
+    pseudo_classes_->classify(subsets.map_points, scale.map_voxel,
+                              ChangeView{free_space_.past(), pose_ * predicted_motion});
   }
   subsets.source = voxelDownsample(subsets.map_points, scale.registration_voxel);
   return subsets;
@@ -164,6 +166,10 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
     }
   }
   if (!isValidPose(pose_)) pose_ = previous;  // unreachable by construction; the last line of defence
+  if (started_) clock_ += frame_period_;
+  if (pseudo_classes_ && !result.fallback) {
+    free_space_.remember(scan, pose_, config_.odometry.min_range, config_.odometry.max_range, clock_);
+  }
   started_ = true;
   result.pose = pose_;
   result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -317,6 +323,7 @@ void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3
 
 void OdometryPipeline::resetMap() {
   map_->clear();
+  free_space_.clear();  // its poses are as doubtful as the map's
   threshold_.reset();
   inlier_ratio_average_ = 0.0;
   rms_average_ = 0.0;

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <limits>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -24,6 +25,14 @@ constexpr int kMinNeighbours = 5;
 // slope so a cell that saw only a wall or a canopy does not become ground.
 constexpr double kGroundCellInSpacings = 4.0;
 constexpr double kMaxGroundSlope = 0.3;
+// The change test looks at what could be a road user: above the ground, below a bus roof.
+constexpr double kMaxRoadUserHeight = 4.0;
+// An earlier ray must pass a point by this much (m, and share of its range) to call its place empty: more
+// than the prediction's error and the range noise, less than a car's length.
+constexpr double kMinClearance = 1.0;
+constexpr double kClearanceShare = 0.05;
+// Above this share of the tested points, the change is the prediction's error, not the world's.
+constexpr double kMaxChangedShare = 0.25;
 
 /// Count, sum and sum of outer products of a set of points: sets merge by adding.
 struct Moments {
@@ -139,6 +148,18 @@ std::uint32_t pickClass(const LabelMap& labels, std::initializer_list<std::strin
   return labels.unlabeledId();
 }
 
+std::uint32_t pickDynamicClass(const LabelMap& labels) {
+  // A moving class first: dynamic_filter's default set ("moving") is the ontology's moving classes.
+  for (const bool moving : {true, false}) {
+    for (const ClassInfo& c : labels.classes()) {
+      if (c.category == Category::dynamic && c.moving == moving) return c.id;
+    }
+  }
+  return labels.unlabeledId();
+}
+
+bool isGround(PseudoClass c) { return c == PseudoClass::smooth_ground || c == PseudoClass::rough_ground; }
+
 }  // namespace
 
 PseudoLabel decide(const LocalGeometry& g, double spacing) {
@@ -172,6 +193,7 @@ PseudoClassifier::PseudoClassifier(const LabelMap& labels) {
   set(PseudoClass::structure, pickClass(labels, {"building"}, Category::structure));
   set(PseudoClass::pole, pickClass(labels, {"pole"}, Category::structure));
   set(PseudoClass::scatter, pickClass(labels, {"vegetation", "bush"}, Category::vegetation));
+  set(PseudoClass::changed, pickDynamicClass(labels));
   set(PseudoClass::unknown, labels.unlabeledId());
 }
 
@@ -207,13 +229,42 @@ std::vector<LocalGeometry> PseudoClassifier::describe(const Cloud& points, doubl
   return out;
 }
 
-void PseudoClassifier::classify(Cloud& points, double spacing) const {
+ChangeCount PseudoClassifier::classify(Cloud& points, double spacing, const ChangeView& view) const {
   const std::vector<LocalGeometry> geometry = describe(points, spacing);
+  std::vector<PseudoLabel> labels(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) labels[i] = decide(geometry[i], spacing);
+  const ChangeCount changes = markChanges(points, geometry, spacing, view, labels);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const PseudoLabel label = decide(geometry[i], spacing);
-    points[i].label = classId(label.pseudo_class);
-    points[i].probability = label.probability;
+    points[i].label = classId(labels[i].pseudo_class);
+    points[i].probability = labels[i].probability;
   }
+  return changes;
+}
+
+ChangeCount PseudoClassifier::markChanges(const Cloud& points, const std::vector<LocalGeometry>& geometry,
+                                          double spacing, const ChangeView& view, std::vector<PseudoLabel>& labels) {
+  ChangeCount count;
+  if (view.past == nullptr) return count;
+  const double near_ground = std::max(0.3, 0.5 * spacing);
+  std::vector<std::pair<std::size_t, double>> changed;  // point, clearances past the first (the margin)
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double height = geometry[i].height_above_ground;
+    if (isGround(labels[i].pseudo_class) || height < near_ground || height > kMaxRoadUserHeight) continue;
+    ++count.tested;
+    const Eigen::Vector3d world = view.sensor_pose * points[i].getVector3fMap().cast<double>();
+    const auto look = view.past->look(world);
+    if (!look) continue;
+    const double clearance = std::max(kMinClearance, kClearanceShare * look->point_range);
+    const double passed = static_cast<double>(look->nearest_return - look->point_range);
+    if (passed > clearance) changed.emplace_back(i, passed / clearance - 1.0);
+  }
+  if (static_cast<double>(changed.size()) > kMaxChangedShare * static_cast<double>(count.tested)) {
+    count.trusted = false;
+    return count;
+  }
+  for (const auto& [i, margin] : changed) labels[i] = {PseudoClass::changed, confidence(margin)};
+  count.changed = changed.size();
+  return count;
 }
 
 bool hasLabels(const Cloud& scan) {

@@ -135,6 +135,8 @@ class OdometryPipeline {
   OdometryConfig config_;
   std::optional<WeightPipeline> weights_;
   std::optional<PseudoClassifier> pseudo_classes_;  // set when odometry.pseudo_classes is on
+  FreeSpaceHistory free_space_;                     // recent scans, for the pseudo-classes' change test
+  double clock_ = 0.0;                              // s since the first frame, from the frame periods
   std::shared_ptr<map::VoxelMap> map_;
   SemanticICP<ScanPoint> icp_;
   ConstantVelocityModel velocity_;

@@ -11,6 +11,7 @@
 // contents, which do not depend on the host's thread count, so runs are deterministic.
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -54,6 +55,11 @@ class AdaptiveClassWeight {
       return by_class ? next++ : swicp::plugin::categoryIndex(label.category);
     });
     const std::size_t groups = by_class ? ontology.labels().size() + 1 : categories.size();
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::string name = by_class ? (g < ontology.labels().size() ? ontology.labels()[g].name : "unknown")
+                                        : std::string(categories[g]);
+      policy->report_names_.push_back(reportName(name));
+    }
     policy->scale_.assign(groups, 0.0);
     policy->weight_.assign(groups, 1.0F);
     policy->residuals_.resize(groups);
@@ -78,7 +84,23 @@ class AdaptiveClassWeight {
     }
   }
 
+  /// lambda_<group> per group: the weight applied in the frame just registered, for frames.csv.
+  std::size_t report(swicp_report_value* values, std::size_t capacity) const noexcept {
+    for (std::size_t g = 0; g < weight_.size() && g < capacity; ++g) {
+      swicp::plugin::setReportValue(values[g], report_names_[g], static_cast<double>(weight_[g]));
+    }
+    return weight_.size();
+  }
+
  private:
+  /// "lambda_" and the group's name in [a-z0-9_] ("moving-car" -> lambda_moving_car).
+  static std::string reportName(const std::string& group) {
+    std::string name = "lambda_";
+    for (const char c : group)
+      name += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+    return name;
+  }
+
   static double median(std::vector<float>& values) {
     const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
     std::nth_element(values.begin(), middle, values.end());
@@ -119,6 +141,7 @@ class AdaptiveClassWeight {
   std::vector<float> weight_;                  // per group: the weight applied in the current frame
   std::vector<std::vector<float>> residuals_;  // per group: |r| of the current frame's latest batch
   std::vector<float> scene_residuals_;
+  std::vector<std::string> report_names_;  // per group
   std::uint64_t frame_ = ~std::uint64_t{0};
 };
 

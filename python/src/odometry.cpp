@@ -42,6 +42,7 @@ py::dict frameDict(const Result& r) {
   d["cpu_ms"] = r.cpu_ms;
   if constexpr (requires { r.recovered; }) d["recovered"] = r.recovered;
   if constexpr (requires { r.hypothesis; }) d["hypothesis"] = r.hypothesis;
+  for (const auto& [name, value] : r.weight_state) d[py::str(name)] = value;  // "<stage>.<name>", as frames.csv
   d["detail"] = r.detail;
   d["pose"] = poseToArray(r.pose);
   return d;

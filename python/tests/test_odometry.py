@@ -68,6 +68,24 @@ def test_last_frame_has_the_frames_csv_columns_and_values(python_run, cli_output
     assert sum(1 for r in rows if not r["fallback"]) >= len(rows) - 3
 
 
+def test_reported_weight_state_is_in_last_frame_as_in_frames_csv(small_sequence, tmp_path):
+    """adaptive_class_weight reports its lambda per category: the same columns and values in both."""
+    config = DEFAULT_CONFIG.parent / "adaptive.ini"
+    run_app("swicp_odometry", "--sequence", small_sequence.path, "--config", config, "--output", tmp_path, "--quiet")
+    with open(tmp_path / "frames.csv") as f:
+        cli_rows = list(csv.DictReader(f))
+    state = [c for c in cli_rows[0] if c.startswith("adaptive_class_weight.lambda_")]
+    assert len(state) == 7
+    odometry = swicp.Odometry(str(config), ontology=small_sequence.ontology,
+                              initial_pose=small_sequence.lidar_poses[0])
+    for frame, theirs in zip(small_sequence, cli_rows):
+        odometry.register_frame(frame.points, frame.labels, frame.probs, frame.times, stamp=frame.stamp,
+                                frame=frame.index)
+        for column in state:
+            assert odometry.last_frame[column] == pytest.approx(float(theirs[column]), rel=1e-5), column
+    assert any(float(cli_rows[-1][c]) != 1.0 for c in state)  # the weights did adapt
+
+
 def test_reset_reproduces_the_run(small_sequence, python_run):
     odometry = swicp.Odometry(str(DEFAULT_CONFIG), initial_pose=small_sequence.lidar_poses[0])
     frames = [small_sequence[i] for i in range(6)]

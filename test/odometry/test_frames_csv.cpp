@@ -59,6 +59,25 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   std::filesystem::remove(file);
 }
 
+// The weight stages' reported state (e.g. adaptive class weights) follows the fixed columns, by name.
+TEST(FramesCsv, ReportedStateGetsAColumnPerNameAndAnEmptyCellWhenAFrameLacksIt) {
+  const auto file =
+      std::filesystem::temp_directory_path() / ("swicp_test_frames_state_" + std::to_string(::getpid()) + ".csv");
+  swicp::odometry::FramesCsvWriter writer;
+  writer.open(file, {"adaptive.lambda_structure", "adaptive.lambda_vegetation"});
+  swicp::odometry::FrameResult r;
+  r.weight_state = {{"adaptive.lambda_vegetation", 0.25}, {"adaptive.lambda_structure", 1.5}};
+  writer.append(r);
+  r.weight_state = {{"adaptive.lambda_structure", 2.0}};
+  writer.append(r);
+  const auto lines = linesOf(file);
+  ASSERT_EQ(lines.size(), 3U);
+  EXPECT_TRUE(lines[0].ends_with(",hypothesis,adaptive.lambda_structure,adaptive.lambda_vegetation")) << lines[0];
+  EXPECT_TRUE(lines[1].ends_with(",prediction,1.5,0.25")) << lines[1];
+  EXPECT_TRUE(lines[2].ends_with(",prediction,2,")) << lines[2];
+  std::filesystem::remove(file);
+}
+
 TEST(FramesCsv, UnwritableFolderIsAnError) {
   swicp::odometry::FramesCsvWriter writer;
   EXPECT_THROW(writer.open("/nonexistent_dir_swicp/frames.csv"), swicp::Error);

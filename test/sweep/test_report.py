@@ -146,3 +146,16 @@ def test_pooling_matches_swicp_eval(bin_dir, tmp_path):
     for length, t_err, r_err in rows:
         assert t_err == pytest.approx(per_length[length]["translation_percent"], rel=1e-9)
         assert r_err == pytest.approx(per_length[length]["rotation_deg_per_100m"], rel=1e-9)
+
+
+def test_state_columns_of_frames_csv_get_their_own_plot(tmp_path):
+    from swicp_sweep import plots
+    frames = [{"frame": str(i), "weight_road": "1", "adaptive.lambda_vegetation": str(1.0 - 0.1 * i),
+               "adaptive.lambda_road": "" if i == 0 else "1.2"} for i in range(5)]
+    assert plots.state_columns(frames) == ["adaptive.lambda_vegetation", "adaptive.lambda_road"]
+    path = tmp_path / "state.svg"
+    plots.state_plot(str(path), "state", frames)
+    root = ElementTree.parse(path).getroot()
+    assert len(root.findall(".//{http://www.w3.org/2000/svg}polyline")) == 2
+    assert "adaptive.lambda_vegetation" in path.read_text()
+    assert plots.state_columns([{"frame": "0", "weight_road": "1"}]) == []

@@ -2,6 +2,8 @@
 // frame on, only the frame's last batch counts, and the state is deterministic.
 #include <gtest/gtest.h>
 
+#include "swicp/core/ini.hpp"
+#include "swicp/weighting/weight_pipeline.hpp"
 #include "test_batch.hpp"
 
 namespace swicp::test {
@@ -74,6 +76,28 @@ TEST(AdaptiveClassWeightPlugin, GroupsByClassWhenAsked) {
   const auto w = policy.compute(batch);
   EXPECT_FLOAT_EQ(w[60], 0.1F);  // car
   EXPECT_FLOAT_EQ(w[80], 1.0F);  // truck
+}
+
+// The weights it applied reach frames.csv through the descriptor's report: one lambda_<category> each.
+TEST(AdaptiveClassWeightPlugin, ReportsTheWeightItAppliedPerGroup) {
+  const IniDocument config = IniDocument::parse(
+      "[pipeline]\nstages = adaptive\n[stage.adaptive]\nplugin = adaptive_class_weight\nwindow = 1\nmin_points = 5\n",
+      "adaptive.ini");
+  WeightPipeline pipeline = WeightPipeline::fromConfig(config, labels("semantickitti"), {builtinPluginDir()});
+  const auto before = pipeline.stateReport();
+  ASSERT_EQ(before.size(), 7U);  // the seven categories, in their standard order
+  EXPECT_EQ(before.front().first, "adaptive.lambda_structure");
+  EXPECT_EQ(before[3].first, "adaptive.lambda_vegetation");
+  for (const auto& [name, value] : before) EXPECT_EQ(value, 1.0) << name;
+  std::string error;
+  for (std::uint64_t frame = 0; frame < 2; ++frame) {
+    BatchData batch = scene(frame, 0.2F);
+    std::vector<float> weights(batch.size());
+    ASSERT_TRUE(pipeline.compute(batch.view(), weights.data(), error)) << error;
+  }
+  const auto after = pipeline.stateReport();
+  EXPECT_NEAR(after[3].second, 0.1, 1e-6);  // vegetation, clamped to min_weight, as applied in frame 1
+  EXPECT_NEAR(after[0].second, 1.0, 1e-6);
 }
 
 }  // namespace

@@ -65,8 +65,15 @@ TEST(PluginLoader, TooSmallDescriptorShowsSizes) {
   const WeightError e = openError(testPlugin("test_small_descriptor"));
   EXPECT_EQ(e.kind(), Kind::abi_mismatch);
   EXPECT_TRUE(contains(e.what(), "descriptor struct_size 16, expected at least " +
-                                     std::to_string(sizeof(swicp_weight_plugin_descriptor))))
+                                     std::to_string(offsetof(swicp_weight_plugin_descriptor, report))))
       << e.what();
+}
+
+// A plugin built before `report` was appended to the descriptor still loads, and reports nothing.
+TEST(PluginLoader, FirstAbi1LayoutLoadsWithoutReport) {
+  const auto library = PluginLibrary::open(testPlugin("test_first_layout"));
+  EXPECT_EQ(library->descriptor().struct_size, offsetof(swicp_weight_plugin_descriptor, report));
+  EXPECT_EQ(swicp::reportOf(library->descriptor()), nullptr);
 }
 
 TEST(PluginLoader, FileProvidingAnotherPluginIsRefused) {

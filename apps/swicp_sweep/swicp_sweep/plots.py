@@ -1,5 +1,7 @@
-"""The report's plots: trajectories, drift versus segment length, weight mass over time, runtime."""
+"""The report's plots: trajectories, drift versus segment length, weight mass and reported state over time,
+runtime."""
 import os
+import re
 
 from . import collect, specs, svgplot
 
@@ -42,6 +44,18 @@ def weight_mass_plot(path, title, frames):
     svgplot.line_chart(path, title, "frame", "weight mass (sum of weights)", series)
 
 
+def state_columns(frames):
+    """frames.csv columns a weight stage reported ("<stage>.<name>", e.g. adaptive.lambda_vegetation)."""
+    return [key for key in (frames[0] if frames else {}) if "." in key]
+
+
+def state_plot(path, title, frames):
+    """The reported state over the run, e.g. the adaptive plugin's lambda per category (empty cells skipped)."""
+    series = [(key, [(int(f["frame"]), float(f[key])) for f in frames if f[key] not in ("", None)])
+              for key in state_columns(frames)]
+    svgplot.line_chart(path, title, "frame", "reported value (e.g. class weight)", series)
+
+
 def runtime_plot(path, title, frames_by_config):
     series = [(config, [(int(f["frame"]), float(f["runtime_ms"])) for f in frames])
               for config, frames in frames_by_config]
@@ -79,6 +93,10 @@ def scenario_plots(folder, scenario, runs, best, baseline="uniform"):
     if best in frames:
         emit("weight_mass", f"{scenario}{seed_text}: per-category weight mass ({best})",
              lambda p: weight_mass_plot(p, f"{scenario}{seed_text}: weight mass per category, {best}", frames[best]))
+    for config, config_frames in frames.items():
+        if state_columns(config_frames):
+            emit("state_" + re.sub(r"[^A-Za-z0-9._-]+", "-", config), f"{scenario}{seed_text}: weight-stage state over time ({config})",
+                 lambda p, c=config: state_plot(p, f"{scenario}{seed_text}: reported state, {c}", frames[c]))
     emit("runtime", f"{scenario}{seed_text}: runtime per frame",
          lambda p: runtime_plot(p, f"{scenario}{seed_text}: runtime per frame", list(frames.items())))
     return written

@@ -1,5 +1,6 @@
 #include "swicp/odometry/frame_result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -36,13 +37,15 @@ std::string_view fallbackReasonName(FallbackReason reason) {
   return "unknown";
 }
 
-void FramesCsvWriter::open(const std::filesystem::path& file) {
+void FramesCsvWriter::open(const std::filesystem::path& file, std::vector<std::string> state_names) {
   out_.open(file);
+  state_names_ = std::move(state_names);
   std::ostringstream header;
   header << "frame,points_in,points_used,correspondences,iterations";
   for (const auto name : kCategoryNames) header << ",weight_" << name;
   header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,"
             "recovered,hypothesis";
+  for (const auto& name : state_names_) header << ',' << name;
   out_.append(header.str());
 }
 
@@ -56,7 +59,14 @@ void FramesCsvWriter::append(const FrameResult& r) {
       << (r.fallback ? 1 : 0) << ',' << fallbackReasonName(r.reason) << ',' << (r.degenerate ? 1 : 0) << ','
       << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ',' << finite(r.rms_residual)
       << ',' << finite(r.eigen_ratio) << ',' << std::fixed << std::setprecision(3) << finite(r.cpu_ms) << ','
-      << (r.recovered ? 1 : 0) << ',' << r.hypothesis;
+      << (r.recovered ? 1 : 0) << ',' << r.hypothesis << std::defaultfloat << std::setprecision(6);
+  // The state columns by name: a value the frame did not report leaves its cell empty.
+  for (const auto& name : state_names_) {
+    row << ',';
+    const auto it = std::find_if(r.weight_state.begin(), r.weight_state.end(),
+                                 [&](const auto& entry) { return entry.first == name; });
+    if (it != r.weight_state.end() && std::isfinite(it->second)) row << it->second;
+  }
   out_.append(row.str());  // whole rows only, even when the disk fills up
 }
 

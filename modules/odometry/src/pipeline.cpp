@@ -172,6 +172,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   }
   started_ = true;
   result.pose = pose_;
+  if (weights_) result.weight_state = weights_->stateReport();
   result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cpu_ms = std::max(0.0, processCpuMs() - cpu_start);
   return result;

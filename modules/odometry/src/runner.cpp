@@ -24,11 +24,11 @@ struct Writers {
   io::TumPoseWriter poses_tum;
   FramesCsvWriter frames;
 
-  explicit Writers(const std::filesystem::path& out) {
+  Writers(const std::filesystem::path& out, std::vector<std::string> state_names) {
     poses.open(out / "poses.txt");
     poses_lidar.open(out / "poses_lidar.txt");
     poses_tum.open(out / "poses_tum.txt");
-    frames.open(out / "frames.csv");
+    frames.open(out / "frames.csv", std::move(state_names));
   }
 };
 
@@ -106,7 +106,9 @@ RunSummary runSequence(const RunOptions& options) {
   }
   std::filesystem::create_directories(options.output, ec);
   if (!std::filesystem::is_directory(options.output)) fail(options.output, "cannot create output folder");
-  Writers writers(options.output);
+  std::vector<std::string> state_names;  // the stages report the same names every frame
+  for (const auto& [name, value] : weights.stateReport()) state_names.push_back(name);
+  Writers writers(options.output, std::move(state_names));
 
   const FrameConvention convention{sequence.calibTr()};
   OdometryPipeline pipeline(config, std::move(weights), options.threads);

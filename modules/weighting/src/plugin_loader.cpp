@@ -53,11 +53,11 @@ void checkDescriptor(const fs::path& file, const swicp_weight_plugin_descriptor*
     throw WeightError(Kind::abi_mismatch, where + "plugin ABI version " + std::to_string(d->abi_version) +
                                               ", expected " + std::to_string(SWICP_WEIGHT_ABI_VERSION));
   }
-  // A newer plugin may have appended fields; an older, smaller descriptor lacks what we call.
-  if (d->struct_size < sizeof(swicp_weight_plugin_descriptor)) {
+  // A newer plugin may have appended fields; a smaller descriptor than the first v1 layout lacks what we
+  // call. Fields appended since (report) are read only when struct_size covers them: reportOf().
+  if (d->struct_size < kFirstDescriptorSize) {
     throw WeightError(Kind::abi_mismatch, where + "descriptor struct_size " + std::to_string(d->struct_size) +
-                                              ", expected at least " +
-                                              std::to_string(sizeof(swicp_weight_plugin_descriptor)));
+                                              ", expected at least " + std::to_string(kFirstDescriptorSize));
   }
   if (d->name == nullptr || d->create == nullptr || d->destroy == nullptr || d->compute == nullptr ||
       (d->param_count > 0 && d->params == nullptr)) {

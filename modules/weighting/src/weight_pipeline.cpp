@@ -372,6 +372,23 @@ std::vector<ClassMass> WeightPipeline::lastClassMass() const {
 }
 
 std::size_t WeightPipeline::lastSanitizedCount() const { return impl_->sanitized; }
+
+std::vector<std::pair<std::string, double>> WeightPipeline::stateReport() const {
+  std::vector<std::pair<std::string, double>> state;
+  std::vector<swicp_report_value> values;
+  for (const Stage& stage : impl_->stages) {
+    const auto report = reportOf(stage.library->descriptor());
+    if (report == nullptr) continue;
+    // Ask for the count first, then for all of them: no fixed cap on what a plugin may report.
+    values.resize(report(stage.policy.get(), nullptr, 0));
+    values.resize(std::min(values.size(), report(stage.policy.get(), values.data(), values.size())));
+    for (const swicp_report_value& v : values) {
+      const std::string_view name(v.name, ::strnlen(v.name, SWICP_REPORT_NAME_SIZE));
+      state.emplace_back(stage.name + "." + std::string(name), v.value);
+    }
+  }
+  return state;
+}
 std::size_t WeightPipeline::stageCount() const { return impl_->stages.size(); }
 
 std::string WeightPipeline::describe() const {

@@ -1,5 +1,6 @@
 // Deliberately broken plugins for the loader tests, written against the raw C ABI (no helpers) so
 // each can break exactly one rule. TEST_PLUGIN_KIND selects the variant at compile time.
+#include <cstddef>
 #include <cstring>
 
 #include "swicp/weighting/plugin_api.h"
@@ -34,6 +35,8 @@ constexpr uint32_t kAbi = SWICP_WEIGHT_ABI_VERSION;
 #endif
 #if TEST_PLUGIN_KIND == 2  // descriptor from an older, smaller layout
 constexpr uint32_t kSize = 16;
+#elif TEST_PLUGIN_KIND == 5  // the first ABI 1 layout, built before report was appended
+constexpr uint32_t kSize = offsetof(swicp_weight_plugin_descriptor, report);
 #else
 constexpr uint32_t kSize = sizeof(swicp_weight_plugin_descriptor);
 #endif
@@ -48,8 +51,9 @@ constexpr auto kCreate = &createFails;
 constexpr auto kCreate = &createOk;
 #endif
 
-const swicp_weight_plugin_descriptor kDescriptor = {kAbi,    kSize, kName,   "0.0.1",         "test",
-                                                    nullptr, 0,     kCreate, &destroyNothing, &computeOnes};
+// report stays null: the host must not read it when kSize does not cover it (kind 5).
+const swicp_weight_plugin_descriptor kDescriptor = {kAbi, kSize,   kName,           "0.0.1",      "test", nullptr,
+                                                    0,    kCreate, &destroyNothing, &computeOnes, nullptr};
 
 }  // namespace
 

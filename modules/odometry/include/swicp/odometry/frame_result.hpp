@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -53,18 +55,22 @@ struct FrameResult {
   std::string hypothesis =
       "prediction";    // where the accepted ICP started: prediction, zero_motion, yaw+20, forward_1.5, ...
   std::string detail;  // the registration's own failure message, when it gave one
+  /// The weight stages' reported state after this frame (WeightPipeline::stateReport), e.g. adapted weights.
+  std::vector<std::pair<std::string, double>> weight_state;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
 
-/// frames.csv: a header naming one weight column per category, then one flushed row per frame.
+/// frames.csv: a header naming one weight column per category (and one per reported state value, named
+/// "<stage>.<name>"), then one flushed row per frame.
 class FramesCsvWriter {
  public:
-  void open(const std::filesystem::path& file);
+  void open(const std::filesystem::path& file, std::vector<std::string> state_names = {});
   void append(const FrameResult& result);
 
  private:
   io::LineAppender out_;
+  std::vector<std::string> state_names_;
 };
 
 }  // namespace swicp::odometry

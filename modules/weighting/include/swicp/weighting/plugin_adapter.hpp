@@ -1,10 +1,13 @@
 #pragma once
 // Plugin helpers, ABI adapter: a C++ policy class behind the C descriptor, and SWICP_WEIGHT_PLUGIN.
+#include <algorithm>
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <string_view>
 
 #include "swicp/weighting/plugin_api.h"
 #include "swicp/weighting/plugin_ontology.hpp"
@@ -86,6 +89,37 @@ struct Adapter {
   }
 };
 
+/// A policy that reports state has `std::size_t report(swicp_report_value*, std::size_t) const noexcept`.
+template <typename Policy>
+concept ReportsState = requires(const Policy& p, swicp_report_value* v, std::size_t n) {
+  { p.report(v, n) }
+  noexcept->std::same_as<std::size_t>;
+};
+
+template <typename Policy>
+std::size_t reportState(const swicp_weight_policy* policy, swicp_report_value* values, std::size_t capacity) noexcept {
+  if (policy == nullptr || (values == nullptr && capacity > 0)) return 0;
+  return reinterpret_cast<const Policy*>(policy)->report(values, capacity);
+}
+
+/// The descriptor's report entry: reportState for a policy that reports, else none.
+template <typename Policy>
+constexpr std::size_t (*reportFunction())(const swicp_weight_policy*, swicp_report_value*, std::size_t) {
+  if constexpr (ReportsState<Policy>) {
+    return &reportState<Policy>;
+  } else {
+    return nullptr;
+  }
+}
+
+/// Writes `name` (truncated to fit) and `value` into `out`: what a policy's report() uses.
+inline void setReportValue(swicp_report_value& out, std::string_view name, double value) noexcept {
+  const std::size_t n = std::min(name.size(), static_cast<std::size_t>(SWICP_REPORT_NAME_SIZE - 1));
+  std::copy_n(name.data(), n, out.name);
+  out.name[n] = '\0';
+  out.value = value;
+}
+
 template <typename Policy>
 constexpr swicp_weight_plugin_descriptor makeDescriptor(const char* name, const char* version) {
   return swicp_weight_plugin_descriptor{SWICP_WEIGHT_ABI_VERSION,
@@ -97,7 +131,8 @@ constexpr swicp_weight_plugin_descriptor makeDescriptor(const char* name, const 
                                         Policy::kParams.size(),
                                         &Adapter<Policy>::create,
                                         &Adapter<Policy>::destroy,
-                                        &Adapter<Policy>::compute};
+                                        &Adapter<Policy>::compute,
+                                        reportFunction<Policy>()};
 }
 
 }  // namespace swicp::plugin

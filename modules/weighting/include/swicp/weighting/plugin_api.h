@@ -87,6 +87,13 @@ typedef struct swicp_param_doc {
 
 typedef struct swicp_weight_policy swicp_weight_policy; /* opaque, owned by the plugin */
 
+/* One named number describing a policy's state, e.g. an adapted class weight, for frames.csv. */
+#define SWICP_REPORT_NAME_SIZE 32u
+typedef struct swicp_report_value {
+  char name[SWICP_REPORT_NAME_SIZE]; /* NUL-terminated, [a-z0-9_]; the same names in the same order every call */
+  double value;
+} swicp_report_value;
+
 /* Hosts pass error buffers of at least this many bytes; longer messages are truncated. */
 #define SWICP_WEIGHT_ERROR_SIZE 512u
 
@@ -116,6 +123,12 @@ typedef struct swicp_weight_plugin_descriptor {
    * The host never calls compute on one policy object from two threads at once. */
   int (*compute)(swicp_weight_policy* policy, const swicp_weight_batch* batch, float* weights, char* error,
                  size_t error_size);
+  /* Appended: read only when struct_size > offsetof(swicp_weight_plugin_descriptor, report). MAY BE NULL.
+   * Writes at most `capacity` values describing the policy's state after the frame just registered
+   * (an adaptive policy: the weights it applied in that frame) and returns how many it has, even if more
+   * than `capacity` (values may be NULL when capacity is 0). Must not throw; never called concurrently
+   * with compute on the same policy. */
+  size_t (*report)(const swicp_weight_policy* policy, swicp_report_value* values, size_t capacity);
 } swicp_weight_plugin_descriptor;
 
 typedef const swicp_weight_plugin_descriptor* (*swicp_weight_plugin_entry)(void);

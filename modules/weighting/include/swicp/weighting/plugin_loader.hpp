@@ -1,6 +1,7 @@
 #pragma once
 // Finds, checks and opens weight plugins (dlopen; see docs/plugin-abi.md for why not Boost.DLL).
 // A library stays loaded for as long as any PluginLibrary or Policy made from it lives.
+#include <cstddef>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -12,6 +13,14 @@
 namespace swicp {
 
 /// One opened plugin library; shared by every policy created from it.
+/// The descriptor as ABI 1 first shipped it (up to compute): what every loadable plugin has.
+inline constexpr std::size_t kFirstDescriptorSize = offsetof(swicp_weight_plugin_descriptor, report);
+
+/// The descriptor's report function, or nullptr when the plugin has none or predates it.
+inline auto reportOf(const swicp_weight_plugin_descriptor& d) -> decltype(d.report) {
+  return d.struct_size > offsetof(swicp_weight_plugin_descriptor, report) ? d.report : nullptr;
+}
+
 class PluginLibrary {
  public:
   PluginLibrary(const PluginLibrary&) = delete;

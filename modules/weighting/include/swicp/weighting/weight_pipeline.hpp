@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swicp/core/ini.hpp"
@@ -47,6 +48,9 @@ class WeightPipeline {
   [[nodiscard]] std::vector<ClassMass> lastClassMass() const;
   /// Plugin outputs that were NaN, infinite or negative in the last call, set to 0.
   [[nodiscard]] std::size_t lastSanitizedCount() const;
+  /// What the stages report about their state (the descriptor's optional report), each name prefixed
+  /// with its stage's name and a dot, e.g. "adaptive.lambda_vegetation"; stages without report add none.
+  [[nodiscard]] std::vector<std::pair<std::string, double>> stateReport() const;
   [[nodiscard]] std::size_t stageCount() const;
   /// One line, e.g. "stability(k=3) * robust_kernel ^0.5 min class_weight [files...]".
   [[nodiscard]] std::string describe() const;

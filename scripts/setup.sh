@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Shared set-up for demo.sh and test.sh: make sure the Debian packages are there, configure, build.
 # Sourced, not run. Honours SWICP_PRESET (default: release) and SWICP_JOBS (default: nproc).
-set -euo pipefail
+# Sets no shell options: the scripts that source it set their own (-euo pipefail), and a developer who
+# sources it in an interactive shell keeps theirs (a `set -e` here would end that shell at the first
+# command that fails, e.g. a grep without a match). So the functions chain their steps with &&.
 
 SWICP_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SWICP_PRESET="${SWICP_PRESET:-release}"
@@ -46,16 +48,15 @@ swicp_install_packages() {
   if [ "$(id -u)" -ne 0 ]; then
     echo "swicp: missing packages. Run as root:" >&2
     echo "  apt-get update && apt-get install -y --no-install-recommends ${missing}" >&2
-    exit 1
+    return 1
   fi
   echo "swicp: installing ${missing}"
   export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
   # shellcheck disable=SC2086
-  apt-get install -y -qq --no-install-recommends ${missing} >/dev/null
+  apt-get update -qq && apt-get install -y -qq --no-install-recommends ${missing} >/dev/null
 }
 
 swicp_configure_and_build() {
-  cmake --preset "${SWICP_PRESET}" -S "${SWICP_ROOT}" >/dev/null
-  cmake --build "${SWICP_BUILD_DIR}" -j "${SWICP_JOBS}"
+  cmake --preset "${SWICP_PRESET}" -S "${SWICP_ROOT}" >/dev/null &&
+    cmake --build "${SWICP_BUILD_DIR}" -j "${SWICP_JOBS}"
 }

@@ -1,9 +1,8 @@
 """Command line: plan, run, run-job, status, report, and all (= plan + run + report; docs/sweep.md)."""
 import argparse
 import os
-import sys
 
-from .errors import SweepError
+from .errors import run_tool
 from . import jobrun, layout, plan, report, run
 
 
@@ -94,11 +93,4 @@ COMMANDS = {"plan": plan.command_plan, "run": run.command_run, "run-job": jobrun
 
 def main(argv=None):
     args = _parser().parse_args(argv)
-    try:
-        return COMMANDS[args.command](args)
-    except SweepError as error:
-        print(f"swicp_sweep: {error}", file=sys.stderr)
-        return error.exit_code
-    except KeyboardInterrupt:
-        print("swicp_sweep: interrupted; finished jobs are kept, run again to resume", file=sys.stderr)
-        return 130
+    return run_tool("swicp_sweep", COMMANDS[args.command], args, "finished jobs are kept, run again to resume")

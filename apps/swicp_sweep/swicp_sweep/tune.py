@@ -10,11 +10,10 @@ import hashlib
 import json
 import os
 import re
-import sys
 
 from . import collect, configs as configs_mod, plan, run, specs, tools
 from .cli import add_run_options
-from .errors import SweepError, EXIT_FAILED_JOBS
+from .errors import SweepError, EXIT_FAILED_JOBS, run_tool
 from .fileio import write_text_atomic
 from .search import compass_search
 
@@ -223,11 +222,4 @@ def tune(args):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
-    try:
-        return tune(args)
-    except SweepError as error:
-        print(f"swicp_tune: {error}", file=sys.stderr)
-        return error.exit_code
-    except KeyboardInterrupt:
-        print("swicp_tune: interrupted; finished runs are kept, run the same command again to resume", file=sys.stderr)
-        return 130
+    return run_tool("swicp_tune", tune, args, "finished runs are kept, run the same command again to resume")

@@ -42,6 +42,11 @@ py::dict frameDict(const Result& r) {
   d["cpu_ms"] = r.cpu_ms;
   if constexpr (requires { r.recovered; }) d["recovered"] = r.recovered;
   if constexpr (requires { r.hypothesis; }) d["hypothesis"] = r.hypothesis;
+  d["elevation_applied_deg"] = r.elevation.applied_deg;  // the elevation_* columns of frames.csv
+  d["elevation_estimate_deg"] = r.elevation.estimate_deg;
+  d["elevation_sigma_deg"] = r.elevation.sigma_deg;
+  d["elevation_spread_deg"] = r.elevation.spread_deg;
+  d["elevation_pairs"] = r.elevation.pairs;
   for (const auto& [name, value] : r.weight_state) d[py::str(name)] = value;  // "<stage>.<name>", as frames.csv
   d["detail"] = r.detail;
   d["pose"] = poseToArray(r.pose);

@@ -1,9 +1,11 @@
 #include "swicp/odometry/config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <utility>
 #include <variant>
 
 #include "swicp/core/error.hpp"
@@ -14,7 +16,18 @@ namespace swicp::odometry {
 
 namespace {
 
-using Field = std::variant<double*, int*, bool*, std::optional<double>*>;  // optional: "auto" or a number
+// optional: "auto" or a number
+using Field = std::variant<double*, int*, bool*, std::optional<double>*, ElevationCalibration*>;
+
+constexpr std::array<std::pair<const char*, ElevationCalibration>, 3> kCalibrationModes = {
+    {{"off", ElevationCalibration::off}, {"on", ElevationCalibration::on}, {"auto", ElevationCalibration::automatic}}};
+
+const char* calibrationModeName(ElevationCalibration mode) {
+  for (const auto& [name, value] : kCalibrationModes) {
+    if (value == mode) return name;
+  }
+  return "off";
+}
 
 /// One key: where it lives in the aggregate and the range it must fall in.
 struct Binding {
@@ -57,6 +70,23 @@ const std::vector<Binding>& bindings() {
        "degrees added to every return's elevation before registration, undoing a sensor's common elevation "
        "bias (KITTI's HDL-64E: 0.205, as CT-ICP and IMLS-SLAM apply; 0 = off)",
        SWICP_FIELD(odometry.vertical_angle_correction)},
+      {"odometry", "elevation_calibration", 0, 0,
+       "estimate a common elevation bias online from scan pairs a baseline apart and add it to "
+       "vertical_angle_correction: off (not measured), on (applied from the first pair), auto (applied once "
+       "min_pairs agree within max_sigma and max_spread; docs/results.md section 4)",
+       SWICP_FIELD(odometry.elevation_calibration)},
+      {"odometry", "elevation_calibration_baseline", 0.5, 1000.0,
+       "distance travelled between the two scans of a calibration pair (m)",
+       SWICP_FIELD(odometry.elevation_calibration_baseline)},
+      {"odometry", "elevation_calibration_max_sigma", 0.0001, 10.0,
+       "auto: the estimate is applied once its standard uncertainty is below this (degrees)",
+       SWICP_FIELD(odometry.elevation_calibration_max_sigma)},
+      {"odometry", "elevation_calibration_min_pairs", 1, 1e6, "auto: ... and at least this many pairs were measured",
+       SWICP_FIELD(odometry.elevation_calibration_min_pairs)},
+      {"odometry", "elevation_calibration_max_spread", 0.0001, 10.0,
+       "auto: ... and single pairs scatter less than this about the estimate (degrees): pairs that disagree more "
+       "say the sensor's error is not one common bias, or the scene leaks into it",
+       SWICP_FIELD(odometry.elevation_calibration_max_spread)},
       {"odometry", "initial_threshold", 0.05, 50.0,
        "correspondence distance before any model error is known (m); auto: 2 m scaled like the voxels",
        SWICP_FIELD(odometry.initial_threshold)},
@@ -141,6 +171,7 @@ std::string defaultText(const Binding& b) {
   if (const auto* d = std::get_if<double*>(&f)) return formatNumber(**d);
   if (const auto* i = std::get_if<int*>(&f)) return std::to_string(**i);
   if (const auto* o = std::get_if<std::optional<double>*>(&f)) return **o ? formatNumber(***o) : "auto";
+  if (const auto* m = std::get_if<ElevationCalibration*>(&f)) return calibrationModeName(**m);
   return *std::get<bool*>(f) ? "true" : "false";
 }
 
@@ -148,6 +179,7 @@ std::string rangeText(const Binding& b) {
   OdometryConfig scratch;
   const Field f = b.field(scratch);
   if (std::holds_alternative<bool*>(f)) return "true|false";
+  if (std::holds_alternative<ElevationCalibration*>(f)) return "off|on|auto";
   // Appended, not operator+ on a literal: GCC 12 warns falsely (-Wrestrict) on the latter.
   std::string text = std::holds_alternative<std::optional<double>*>(f) ? "auto | [" : "[";
   text += formatNumber(b.min);
@@ -187,6 +219,11 @@ void assign(const Binding& b, const IniEntry& entry, const std::string& place, O
     const double v = parseFiniteDouble(entry.value, place);
     checkRange(v, b, place);
     **o = v;
+  } else if (auto* const* m = std::get_if<ElevationCalibration*>(&f)) {
+    const auto* it = std::find_if(kCalibrationModes.begin(), kCalibrationModes.end(),
+                                  [&](const auto& mode) { return entry.value == mode.first; });
+    if (it == kCalibrationModes.end()) throw Error(place + " = '" + entry.value + "' must be off, on or auto");
+    **m = it->second;
   } else {
     *std::get<bool*>(f) = parseBool(entry.value, place);
   }

@@ -44,7 +44,8 @@ void FramesCsvWriter::open(const std::filesystem::path& file, std::vector<std::s
   header << "frame,points_in,points_used,correspondences,iterations";
   for (const auto name : kCategoryNames) header << ",weight_" << name;
   header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,"
-            "recovered,hypothesis";
+            "recovered,hypothesis,elevation_applied_deg,elevation_estimate_deg,elevation_sigma_deg,elevation_spread_"
+            "deg,elevation_pairs";
   for (const auto& name : state_names_) header << ',' << name;
   out_.append(header.str());
 }
@@ -60,6 +61,9 @@ void FramesCsvWriter::append(const FrameResult& r) {
       << (r.map_reset ? 1 : 0) << ',' << std::setprecision(6) << finite(r.threshold) << ',' << finite(r.rms_residual)
       << ',' << finite(r.eigen_ratio) << ',' << std::fixed << std::setprecision(3) << finite(r.cpu_ms) << ','
       << (r.recovered ? 1 : 0) << ',' << r.hypothesis << std::defaultfloat << std::setprecision(6);
+  const ElevationBiasEstimate& e = r.elevation;
+  row << ',' << finite(e.applied_deg) << ',' << finite(e.estimate_deg) << ',' << finite(e.sigma_deg) << ','
+      << finite(e.spread_deg) << ',' << e.pairs;
   // The state columns by name: a value the frame did not report leaves its cell empty.
   for (const auto& name : state_names_) {
     row << ',';

@@ -41,11 +41,15 @@ int absoluteRowOf(float elevation) {
   return static_cast<int>(std::floor((static_cast<double>(elevation) + M_PI / 2) * kRadiansToCells));
 }
 
+/// A column index one turn off either end wraps around: azimuth is periodic.
+int wrapColumn(int column) {
+  return column >= kColumns ? column - kColumns : (column < 0 ? column + kColumns : column);
+}
+
 }  // namespace
 
 int RangeImage::columnOf(double azimuth) {
-  const int c = static_cast<int>(std::floor((azimuth + M_PI) * kRadiansToCells));
-  return c >= kColumns ? c - kColumns : (c < 0 ? c + kColumns : c);  // azimuth wraps around (+-pi)
+  return wrapColumn(static_cast<int>(std::floor((azimuth + M_PI) * kRadiansToCells)));
 }
 
 int RangeImage::rowOf(double elevation) const { return absoluteRowOf(static_cast<float>(elevation)) - first_row_; }
@@ -90,8 +94,7 @@ std::optional<RangeImage::Look> RangeImage::look(const Eigen::Vector3d& world_po
   for (int dr = -1; dr <= 1; ++dr) {
     if (row + dr < 0 || row + dr >= rows_) continue;
     for (int dc = -1; dc <= 1; ++dc) {
-      const int c =
-          column + dc >= kColumns ? column + dc - kColumns : (column + dc < 0 ? column + dc + kColumns : column + dc);
+      const int c = wrapColumn(column + dc);
       const float range = ranges_[static_cast<std::size_t>(row + dr) * kColumns + c];
       if (range == kNoReturn) continue;
       ++with_return;

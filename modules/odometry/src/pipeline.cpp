@@ -85,14 +85,14 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
   // Without times in the scan there are none in its crop either: skip the full-size cropped copy.
   if (o.deskew && started_ && hasPointTimes(scan)) {
     Cloud cropped = cropRange(scan, o.min_range, o.max_range);
-    correctVerticalAngle(cropped, o.vertical_angle_correction);  // an intrinsic: before the motion moves points
+    correctVerticalAngle(cropped, verticalCorrection());  // an intrinsic: before the motion moves points
     if (hasPointTimes(cropped)) {
       cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
     }
     subsets.map_points = voxelDownsample(cropped, scale.map_voxel);
   } else {
     subsets.map_points = cropAndDownsample(scan, o.min_range, o.max_range, scale.map_voxel);
-    correctVerticalAngle(subsets.map_points, o.vertical_angle_correction);  // on the subset only: cheaper
+    correctVerticalAngle(subsets.map_points, verticalCorrection());  // on the subset only: cheaper
   }
   // Before the registration subset is taken, so the map and ICP see the same labels.
   if (pseudo_classes_ && (o.pseudo_classes_on_labelled || !hasLabels(subsets.map_points))) {
@@ -110,8 +110,17 @@ void OdometryPipeline::resolveScale(const Cloud& scan) {
   // An empty or tiny first scan says nothing about the scene: decide on the next one.
   if (scale.registration_points < static_cast<std::size_t>(o.min_points)) return;
   scale_ = scale;
+  if (o.elevation_calibration != ElevationCalibration::off) {
+    elevation_.emplace(ElevationCalibrator::Settings{
+        o.elevation_calibration, o.elevation_calibration_baseline, o.elevation_calibration_max_sigma,
+        o.elevation_calibration_min_pairs, o.elevation_calibration_max_spread, config_.map, scale.map_voxel});
+  }
   threshold_ =
       AdaptiveThreshold(scale.initial_threshold, o.min_threshold, o.max_threshold, o.min_motion, rotationLever());
+}
+
+double OdometryPipeline::verticalCorrection() const {
+  return config_.odometry.vertical_angle_correction + (elevation_ ? elevation_->correctionDeg() : 0.0);
 }
 
 FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
@@ -151,6 +160,8 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
     last_registered_ = pose_;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
+    // The correction is unchanged since preprocess(): observe() is the only place that moves it.
+    if (elevation_) elevation_->observe(subsets.map_points, subsets.source, pose_, elevation_->correctionDeg());
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
     ++consecutive_failures_;
@@ -173,6 +184,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   started_ = true;
   result.pose = pose_;
   if (weights_) result.weight_state = weights_->stateReport();
+  if (elevation_) result.elevation = elevation_->estimate();
   result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.cpu_ms = std::max(0.0, processCpuMs() - cpu_start);
   return result;
@@ -324,7 +336,8 @@ void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3
 
 void OdometryPipeline::resetMap() {
   map_->clear();
-  free_space_.clear();  // its poses are as doubtful as the map's
+  free_space_.clear();                           // its poses are as doubtful as the map's
+  if (elevation_) elevation_->forgetKeyframe();  // likewise the kept calibration scan's
   threshold_.reset();
   inlier_ratio_average_ = 0.0;
   rms_average_ = 0.0;

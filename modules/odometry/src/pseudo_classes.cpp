@@ -160,13 +160,17 @@ std::uint32_t pickDynamicClass(const LabelMap& labels) {
 
 bool isGround(PseudoClass c) { return c == PseudoClass::smooth_ground || c == PseudoClass::rough_ground; }
 
+/// Height (m) below which a point counts as lying on the ground: a coarse subsample's lowest return per
+/// cell sits lower, so it scales with the spacing.
+double nearGroundHeight(double spacing) { return std::max(0.3, 0.5 * spacing); }
+
 }  // namespace
 
 PseudoLabel decide(const LocalGeometry& g, double spacing) {
   if (g.neighbours < kMinNeighbours) return {PseudoClass::unknown, 0.5F};
   // "Near the ground" and "smooth" scale with the spacing: a 0.8 m subsample of a road undulates more
   // within one neighbourhood than a 0.1 m one, and its lowest return per cell sits lower.
-  const double near_ground = std::max(0.3, 0.5 * spacing);
+  const double near_ground = nearGroundHeight(spacing);
   const double smooth = std::max(0.03, 0.05 * spacing);
   const bool near = g.height_above_ground < near_ground;
   if (near && g.normal_vertical > 0.85) {
@@ -245,7 +249,7 @@ ChangeCount PseudoClassifier::markChanges(const Cloud& points, const std::vector
                                           double spacing, const ChangeView& view, std::vector<PseudoLabel>& labels) {
   ChangeCount count;
   if (view.past == nullptr) return count;
-  const double near_ground = std::max(0.3, 0.5 * spacing);
+  const double near_ground = nearGroundHeight(spacing);
   std::vector<std::pair<std::size_t, double>> changed;  // point, clearances past the first (the margin)
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double height = geometry[i].height_above_ground;

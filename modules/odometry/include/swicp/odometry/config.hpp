@@ -13,6 +13,10 @@
 
 namespace swicp::odometry {
 
+/// odometry.elevation_calibration: estimate a common elevation bias online (elevation_calibration.hpp) and
+/// apply it never (off: not even measured), always (on), or once the data has shown it (auto).
+enum class ElevationCalibration : std::uint8_t { off, on, automatic };
+
 /// Per-frame preprocessing, prediction and sanity checks. An empty optional means `auto`: chosen from
 /// the first usable scan by chooseScanScale() (scan_scale.hpp, rule in docs/config.md).
 struct OdometrySettings {
@@ -20,16 +24,22 @@ struct OdometrySettings {
   double max_range = 100.0;                       // m; also the scale of the rotation error in the adaptive threshold
   std::optional<double> map_voxel_size;           // m; voxel of the subset inserted into the map (auto)
   std::optional<double> registration_voxel_size;  // m; voxel of the coarser subset that is registered (auto)
-  double auto_reference_range = 20.0;       // m; scans whose 90th-percentile range is below this get finer auto voxels
-  int auto_min_points = 1200;               // auto voxels shrink until the registration subset has this many points
-  bool deskew = true;                       // motion-compensate when the scan has per-point times
-  double scan_period = 0.1;                 // s; sweep duration, used when the sequence has no times
-  double deskew_reference = 0.0;            // fraction of the sweep at which the frame's pose is defined
-  double vertical_angle_correction = 0.0;   // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
-  std::optional<double> initial_threshold;  // m; correspondence distance before any model error is known (auto)
-  double min_threshold = 0.3;               // m; lower clamp of the adaptive threshold
-  double max_threshold = 5.0;               // m; upper clamp of the adaptive threshold
-  double min_motion = 0.1;                  // m; frames moving less do not update the model error
+  double auto_reference_range = 20.0;      // m; scans whose 90th-percentile range is below this get finer auto voxels
+  int auto_min_points = 1200;              // auto voxels shrink until the registration subset has this many points
+  bool deskew = true;                      // motion-compensate when the scan has per-point times
+  double scan_period = 0.1;                // s; sweep duration, used when the sequence has no times
+  double deskew_reference = 0.0;           // fraction of the sweep at which the frame's pose is defined
+  double vertical_angle_correction = 0.0;  // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
+  ElevationCalibration elevation_calibration =
+      ElevationCalibration::automatic;            // online bias estimate, added to the above
+  double elevation_calibration_baseline = 16.0;   // m travelled between the two scans of a calibration pair
+  double elevation_calibration_max_sigma = 0.02;  // deg; auto applies the estimate once its uncertainty is below
+  int elevation_calibration_min_pairs = 10;       // ... at least this many pairs were measured
+  double elevation_calibration_max_spread = 0.1;  // deg; ... and single pairs scatter less than this about it
+  std::optional<double> initial_threshold;        // m; correspondence distance before any model error is known (auto)
+  double min_threshold = 0.3;                     // m; lower clamp of the adaptive threshold
+  double max_threshold = 5.0;                     // m; upper clamp of the adaptive threshold
+  double min_motion = 0.1;                        // m; frames moving less do not update the model error
   double startup_max_speed = 30.0;          // m/s; velocity unknown: also try forward offsets up to this (0 = off)
   double startup_step = 0.5;                // m; spacing of those offsets
   bool recovery = true;                     // poorly supported registrations are retried from other hypotheses

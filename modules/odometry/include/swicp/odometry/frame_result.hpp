@@ -35,6 +35,15 @@ enum class FallbackReason : std::uint8_t {
 
 std::string_view fallbackReasonName(FallbackReason reason);
 
+/// What the calibrator knows after a frame (elevation_calibration.hpp; frames.csv's elevation_* columns).
+struct ElevationBiasEstimate {
+  double estimate_deg = 0.0;  // the correction the pairs call for (0 before the first pair)
+  double sigma_deg = 0.0;     // its standard uncertainty (0 before the first pair)
+  double spread_deg = 0.0;    // how far single pairs scatter about it (weighted standard deviation)
+  std::size_t pairs = 0;      // scan pairs measured so far
+  double applied_deg = 0.0;   // the correction added to odometry.vertical_angle_correction for the next scan
+};
+
 struct FrameResult {
   std::size_t frame = 0;
   std::size_t points_in = 0;    // returns in the file
@@ -57,6 +66,7 @@ struct FrameResult {
   std::string detail;  // the registration's own failure message, when it gave one
   /// The weight stages' reported state after this frame (WeightPipeline::stateReport), e.g. adapted weights.
   std::vector<std::pair<std::string, double>> weight_state;
+  ElevationBiasEstimate elevation;  // odometry.elevation_calibration's state after this frame (zeros when off)
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };

@@ -20,6 +20,7 @@
 
 #include "swicp/map/voxel_map.hpp"
 #include "swicp/odometry/config.hpp"
+#include "swicp/odometry/elevation_calibration.hpp"
 #include "swicp/odometry/frame_result.hpp"
 #include "swicp/odometry/motion.hpp"
 #include "swicp/odometry/preprocess.hpp"
@@ -89,6 +90,8 @@ class OdometryPipeline {
 
   [[nodiscard]] Subsets preprocess(const Cloud& scan, const Eigen::Isometry3d& predicted_motion) const;
   void resolveScale(const Cloud& scan);
+  /// Degrees added to every return's elevation: the configured correction plus the online estimate.
+  [[nodiscard]] double verticalCorrection() const;
   Registration registerScan(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
                             FrameResult& result);
   /// One ICP run from `start`, checked against `prediction`; does not touch the pipeline's state.
@@ -136,6 +139,7 @@ class OdometryPipeline {
   std::optional<WeightPipeline> weights_;
   std::optional<PseudoClassifier> pseudo_classes_;  // set when odometry.pseudo_classes is on
   FreeSpaceHistory free_space_;                     // recent scans, for the pseudo-classes' change test
+  std::optional<ElevationCalibrator> elevation_;    // odometry.elevation_calibration on or auto, once scaled
   double clock_ = 0.0;                              // s since the first frame, from the frame periods
   std::shared_ptr<map::VoxelMap> map_;
   SemanticICP<ScanPoint> icp_;

@@ -50,9 +50,7 @@ double pairCorrectionDeg(bool ideal, std::size_t first, double kept_deg = 0.0, d
   Cloud now = swicp::odometry::cropAndDownsample(sim.groundTruthScan(second).cloud, 2.0, 100.0, 1.5);
   swicp::odometry::correctVerticalAngle(kept, kept_deg);
   swicp::odometry::correctVerticalAngle(now, now_deg);
-  swicp::map::VoxelMapConfig map = config.map;
-  map.normal_radius = 2.0;  // as ElevationCalibrator widens it for one 0.8 m scan
-  swicp::map::VoxelMap key(map);
+  swicp::map::VoxelMap key(swicp::odometry::keptScanMapConfig(config.map, 0.8));
   key.insert(kept, 0);
   const Eigen::Isometry3d truth = sim.lidarPose(first).inverse() * sim.lidarPose(second);
   const auto m = swicp::odometry::measureElevationPair(key, kept_deg * kDegree, now, now_deg * kDegree, truth, 1.6);

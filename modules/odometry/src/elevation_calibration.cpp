@@ -15,7 +15,7 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr std::size_t kMinPairCorrespondences = 200;
 // Points queried per pair: enough for a 0.005° formal uncertainty, a bounded cost on dense scans.
 constexpr std::size_t kMaxQueries = 4000;
-constexpr int kIterations = 8;
+constexpr int kIterations = 5;  // from the odometry's relative pose and no correction: 2-3 suffice
 // Residuals (m) beyond the Huber corner are down-weighted, beyond the cut ignored: parked and moving
 // cars, vegetation. The bias itself moves points by centimetres.
 constexpr double kHuberCorner = 0.05;
@@ -112,11 +112,19 @@ std::optional<PairMeasurement> measureElevationPair(const map::VoxelMap& key, do
   return PairMeasurement{source_rad + correction, variance, s.correspondences};
 }
 
-ElevationCalibrator::ElevationCalibrator(const Settings& settings) : settings_(settings) {
+map::VoxelMapConfig keptScanMapConfig(map::VoxelMapConfig map, double map_voxel) {
   // One scan is sparser than the local map, which many scans fill: a wider radius finds its neighbours.
-  auto& m = settings_.map;
-  m.normal_radius = std::min(3.0 * m.voxel_size, std::max(m.normal_radius, 2.5 * settings_.map_voxel));
-  m.max_radius = 1e5;  // the kept scan is never pruned
+  map.normal_radius = std::max(map.normal_radius, 2.5 * map_voxel);
+  // Voxels as large as that radius: a neighbourhood is then 27 voxels, not 125 (a third of the cost),
+  // and room in each for what a one-scan subset puts there.
+  map.voxel_size = std::max(map.voxel_size, map.normal_radius);
+  map.max_points_per_voxel = std::max<std::size_t>(map.max_points_per_voxel, 100);
+  map.max_radius = 1e5;  // the kept scan is never pruned
+  return map;
+}
+
+ElevationCalibrator::ElevationCalibrator(const Settings& settings) : settings_(settings) {
+  settings_.map = keptScanMapConfig(settings.map, settings.map_voxel);
 }
 
 void ElevationCalibrator::observe(const Cloud& map_points, const Cloud& source, const Eigen::Isometry3d& pose,

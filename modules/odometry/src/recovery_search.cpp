@@ -42,8 +42,12 @@ constexpr double kRecoveryInlierDrop = 0.8;  // inlier ratio below this x its re
 constexpr double kRecoveryResidualRise = 1.5;    // rms residual above this x its recent average: verify
 constexpr double kRecoveredResidualLimit = 1.5;  // a recovered result's rms above this x the average: rejected
 constexpr double kNoWorseResidual = 1.05;  // a hypothesis replacing a passing primary may not fit its inliers worse
-constexpr double kObservedRadius = 3.0;    // in misfit caps: farther from every map point = unobserved
-constexpr double kMinObserved = 0.1;       // a hypothesis must put this fraction of the scan on the map
+// ... and one that lands beyond the motion model's error bound from it must fit them clearly better: an
+// alias (guard-rail posts 2 m apart on a flat highway) fits as well as the truth, and only the prior,
+// which the primary started from, tells them apart.
+constexpr double kAliasResidual = 0.9;
+constexpr double kObservedRadius = 3.0;  // in misfit caps: farther from every map point = unobserved
+constexpr double kMinObserved = 0.1;     // a hypothesis must put this fraction of the scan on the map
 
 Cloud strided(const Cloud& source, std::size_t target) {
   if (source.size() <= target) return source;
@@ -206,6 +210,11 @@ OdometryPipeline::Registration OdometryPipeline::searchHypotheses(
     // straight road is "standing still". A primary that passed its checks is replaced only by a result
     // that is better on both counts.
     if (primary_passed && trial.rms_residual > kNoWorseResidual * primary_result.rms_residual) continue;
+    const bool beyond_model_error =
+        velocity_known_ && (primary.icp_result->translation() - refined.pose.translation()).norm() > tau;
+    if (primary_passed && beyond_model_error && trial.rms_residual > kAliasResidual * primary_result.rms_residual) {
+      continue;
+    }
     refined.hypothesis = candidates[coarse[k].index].name;
     refined.start = prediction;  // the model error is the prediction's, however the search got there
     best = refined;

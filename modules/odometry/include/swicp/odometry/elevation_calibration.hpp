@@ -80,6 +80,10 @@ class ElevationCalibrator {
   ElevationBiasEstimate estimate_;
 };
 
+/// The settings of the map that holds one kept scan: the local map's, with a normal radius for a scan
+/// of `map_voxel` spacing and voxels as large as it.
+map::VoxelMapConfig keptScanMapConfig(map::VoxelMapConfig map, double map_voxel);
+
 /// Registers `source` (corrected by source_rad) to the kept scan `key` (corrected by key_rad) from
 /// `guess` (source frame -> key frame) with the relative pose and a common elevation correction as
 /// unknowns; empty when too few correspondences or the system is singular. Exposed for tests.

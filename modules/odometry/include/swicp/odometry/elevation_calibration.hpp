@@ -15,7 +15,7 @@
 // and the formal variance ignores how the street's shape leaks in). Modes: off (nothing is measured),
 // on (the estimate is applied from the first pair), auto (applied once enough pairs agree: observable).
 // auto also asks single pairs to agree within max_spread: pairs that scatter more than a tenth of a degree
-// (a real OS1-64 by a river: 0.29) say the error is not one common bias, and a mean of them is no
+// (a real OS1-64 by a river: 0.25) say the error is not one common bias, and a mean of them is no
 // calibration however many there are.
 #include <cstddef>
 #include <memory>

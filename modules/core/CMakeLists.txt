@@ -1,5 +1,5 @@
 swicp_add_library(core
-  SOURCES src/error.cpp src/ini.cpp src/label_map.cpp src/paths.cpp src/pcl_instantiations.cpp
+  SOURCES src/error.cpp src/ini.cpp src/key_table.cpp src/label_map.cpp src/paths.cpp src/pcl_instantiations.cpp
   PUBLIC_LIBS Eigen3::Eigen ${PCL_LIBRARIES} Threads::Threads)
 target_include_directories(swicp_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(swicp_core PUBLIC ${PCL_DEFINITIONS}

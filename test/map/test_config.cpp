@@ -2,6 +2,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/ini.hpp"
+#include "swicp/core/key_table.hpp"
 #include "swicp/map/voxel_map.hpp"
 
 namespace swicp::map {
@@ -69,9 +70,9 @@ TEST(VoxelMapConfig, BadValueReportsItsLine) {
 TEST(VoxelMapConfig, KeysDocumentEveryAcceptedKey) {
   for (const auto& key : VoxelMapConfig::keys()) {
     auto doc = IniDocument::parse("[map]\n", "k.ini");
-    doc.set("map", key.name, key.default_value);
-    EXPECT_NO_THROW((void)VoxelMapConfig::fromIni(doc)) << key.name;
-    EXPECT_FALSE(key.description.empty()) << key.name;
+    doc.set("map", key.key, key.default_value);
+    EXPECT_NO_THROW((void)VoxelMapConfig::fromIni(doc)) << key.name();
+    EXPECT_FALSE(key.doc.empty()) << key.name();
   }
 }
 

@@ -59,7 +59,8 @@ TEST(OdometryConfig, UnknownSectionSuggests) {
 
 TEST(OdometryConfig, OutOfRangeAndBadNumbersAreErrors) {
   EXPECT_NE(errorOf("[odometry]\nmax_range = -1\n").find("out of range"), std::string::npos);
-  EXPECT_NE(errorOf("[map]\nvoxel_size = -1\n").find("must lie in"), std::string::npos);
+  EXPECT_NE(errorOf("[map]\nvoxel_size = -1\n").find("map.voxel_size = -1 is out of range [0.01, 100]"),
+            std::string::npos);
   EXPECT_NE(errorOf("[map]\nvoxel_size = nan\n").find("not a finite number"), std::string::npos);
   EXPECT_NE(errorOf("[registration]\nmax_iterations = 2.5\n").find("not an integer"), std::string::npos);
   EXPECT_NE(errorOf("[odometry]\ndeskew = maybe\n").find("not a boolean"), std::string::npos);

@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "swicp/core/rotation.hpp"
+
 namespace swicp::odometry {
 
 namespace {
@@ -33,10 +35,10 @@ Eigen::Vector3d elevationDerivative(const Eigen::Vector3d& p) {
   return {-p.x() * p.z() / horizontal, -p.y() * p.z() / horizontal, horizontal};
 }
 
-Eigen::Isometry3d exponential(const Eigen::Matrix<double, 6, 1>& step) {
+/// The rigid motion of a step (rotation vector, translation), applied on the left.
+Eigen::Isometry3d stepMotion(const Eigen::Matrix<double, 6, 1>& step) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d w = step.head<3>();
-  if (w.norm() > 0.0) t.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  t.linear() = swicp::rotationFromVector(step.head<3>());
   t.translation() = step.tail<3>();
   return t;
 }
@@ -100,7 +102,7 @@ std::optional<PairMeasurement> measureElevationPair(const map::VoxelMap& key, do
     if (solver.info() != Eigen::Success) return std::nullopt;
     const Eigen::Matrix<double, 7, 1> step = -solver.solve(s.gradient);
     if (!step.allFinite()) return std::nullopt;
-    transform = exponential(step.head<6>()) * transform;
+    transform = stepMotion(step.head<6>()) * transform;
     correction += step(6);
     if (step.head<6>().norm() < 1e-6 && std::abs(step(6)) < 1e-7) break;
   }
@@ -127,10 +129,10 @@ ElevationCalibrator::ElevationCalibrator(const Settings& settings) : settings_(s
   settings_.map = keptScanMapConfig(settings.map, settings.map_voxel);
 }
 
-void ElevationCalibrator::observe(const Cloud& map_points, const Cloud& source, const Eigen::Isometry3d& pose,
-                                  double applied_deg) {
+void ElevationCalibrator::observe(const Cloud& map_points, const Cloud& source, const Eigen::Isometry3d& pose) {
   if (!enabled() || map_points.empty()) return;
-  const double applied_rad = applied_deg * kDegree;
+  // The scans were corrected by what is applied now: observe() is the only place that changes it.
+  const double applied_rad = estimate_.applied_deg * kDegree;
   if (!keyframe_) {
     keep(map_points, pose, applied_rad);
     return;

@@ -160,8 +160,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
     last_registered_ = pose_;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
-    // The correction is unchanged since preprocess(): observe() is the only place that moves it.
-    if (elevation_) elevation_->observe(subsets.map_points, subsets.source, pose_, elevation_->correctionDeg());
+    if (elevation_) elevation_->observe(subsets.map_points, subsets.source, pose_);
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
     ++consecutive_failures_;

@@ -12,6 +12,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "swicp/core/rotation.hpp"
+
 namespace swicp::registration {
 namespace {
 
@@ -109,10 +111,7 @@ Vector6d solveStep(const LinearSystem& s, double lambda, double ratio, PointToPl
 }
 
 Eigen::Isometry3d stepTransform(const Vector6d& x, const Eigen::Vector3d& c, double L) {
-  const Eigen::Vector3d omega = x.head<3>() / L;
-  const double angle = omega.norm();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  if (angle > 0.0) R = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
+  const Eigen::Matrix3d R = swicp::rotationFromVector(x.head<3>() / L);
   Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
   S.linear() = R;
   S.translation() = c - R * c + x.tail<3>();

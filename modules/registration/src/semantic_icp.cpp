@@ -61,7 +61,8 @@ struct SemanticICP<PointSource>::Workspace {
   std::vector<int> source_index;
   std::vector<std::uint32_t> source_label;
   std::vector<float> source_probability;
-  // One iteration's matches, as the weight batch.
+  // One iteration's matches with a usable normal: the weight batch, and (with its weights) the solver's
+  // terms, so match, weigh and solve share one set of arrays.
   Vector3fVector moved;
   pcl::Correspondences matches;
   std::vector<int> batch_source;  // position in `source`
@@ -69,8 +70,6 @@ struct SemanticICP<PointSource>::Workspace {
   std::vector<float> source_xyz, target_xyz, target_normal, residual, squared_distance;
   std::vector<std::uint32_t> batch_source_label, target_label, target_observations;
   std::vector<float> batch_source_probability, target_probability, target_planarity, weights;
-  // The positive-weight terms handed to the solver.
-  std::vector<float> term_source, term_target, term_normal, term_weight;
 
   void clearBatch() {
     batch_source.clear(), batch_target.clear(), source_xyz.clear(), target_xyz.clear(), target_normal.clear();
@@ -213,7 +212,7 @@ bool SemanticICP<PointSource>::computeWeights(Workspace& ws, int iteration) {
 }
 
 template <typename PointSource>
-bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, int iteration, const Matrix4& guess) {
+void SemanticICP<PointSource>::match(Workspace& ws, const Eigen::Isometry3d& pose) {
   const Eigen::Matrix3d R = pose.linear();
   const Eigen::Vector3d t = pose.translation();
   for (std::size_t k = 0; k < ws.source.size(); ++k)
@@ -242,31 +241,27 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
     ws.target_planarity.push_back(q.planarity);
   }
   report_.matched = ws.batch_source.size();
-  if (!computeWeights(ws, iteration))
-    return fail(RegistrationFailure::weight_function, "weight function: " + report_.weight_error, guess);
+}
 
-  ws.term_source.clear(), ws.term_target.clear(), ws.term_normal.clear(), ws.term_weight.clear();
+template <typename PointSource>
+void SemanticICP<PointSource>::keepWeightedCorrespondences(const Workspace& ws) {
   correspondences_.clear();
   weights_.clear();
   for (std::size_t i = 0; i < ws.weights.size(); ++i) {
     if (ws.weights[i] <= 0.0F) continue;
-    ws.term_source.insert(ws.term_source.end(), &ws.source_xyz[3 * i], &ws.source_xyz[3 * i] + 3);
-    ws.term_target.insert(ws.term_target.end(), &ws.target_xyz[3 * i], &ws.target_xyz[3 * i] + 3);
-    ws.term_normal.insert(ws.term_normal.end(), &ws.target_normal[3 * i], &ws.target_normal[3 * i] + 3);
-    ws.term_weight.push_back(ws.weights[i]);
     const auto k = static_cast<std::size_t>(ws.batch_source[i]);
     correspondences_.emplace_back(ws.source_index[k], ws.batch_target[i], ws.squared_distance[i]);
     weights_.push_back(ws.weights[i]);
   }
   report_.correspondences = weights_.size();
-  if (weights_.size() < this->min_number_correspondences_)
-    return fail(RegistrationFailure::too_few_correspondences,
-                "too few correspondences: " + std::to_string(weights_.size()) + " with positive weight, need " +
-                    std::to_string(this->min_number_correspondences_),
-                guess);
+}
 
-  const registration::PointToPlaneTerms terms{ws.term_weight.size(), ws.term_source.data(), ws.term_target.data(),
-                                              ws.term_normal.data(), ws.term_weight.data()};
+template <typename PointSource>
+bool SemanticICP<PointSource>::solve(const Workspace& ws, Eigen::Isometry3d& pose, int iteration,
+                                     const Matrix4& guess) {
+  // The batch is the solver's input as it stands: it skips the terms weighed zero.
+  const registration::PointToPlaneTerms terms{ws.weights.size(), ws.source_xyz.data(), ws.target_xyz.data(),
+                                              ws.target_normal.data(), ws.weights.data()};
   const registration::PointToPlaneSolution solution = registration::solvePointToPlane(terms, solver_);
   if (!solution.valid)
     return fail(RegistrationFailure::unsolvable, "the point-to-plane system could not be solved", guess);
@@ -285,6 +280,20 @@ bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, i
   const double step_cos = std::cos(swicp::rotationAngle(solution.increment.linear()));
   this->converged_ = step_sq <= this->transformation_epsilon_ && step_cos >= this->transformation_rotation_epsilon_;
   return true;
+}
+
+template <typename PointSource>
+bool SemanticICP<PointSource>::iterate(Workspace& ws, Eigen::Isometry3d& pose, int iteration, const Matrix4& guess) {
+  match(ws, pose);
+  if (!computeWeights(ws, iteration))
+    return fail(RegistrationFailure::weight_function, "weight function: " + report_.weight_error, guess);
+  keepWeightedCorrespondences(ws);
+  if (weights_.size() < this->min_number_correspondences_)
+    return fail(RegistrationFailure::too_few_correspondences,
+                "too few correspondences: " + std::to_string(weights_.size()) + " with positive weight, need " +
+                    std::to_string(this->min_number_correspondences_),
+                guess);
+  return solve(ws, pose, iteration, guess);
 }
 
 template <typename PointSource>

@@ -156,23 +156,27 @@ std::size_t entryLine(const IniDocument& config, const Stage& stage, const std::
 }
 
 /// Host-side check against the plugin's published docs, so a plugin that skips validation still
-/// cannot receive an unknown or out-of-range key.
+/// cannot receive an unknown or out-of-range key. One entry at a time: each key's range is its own, and
+/// the failing entry's line is then known rather than searched for in the message.
 void validateAgainstDocs(const IniDocument& config, const Stage& stage) {
   const auto& d = stage.library->descriptor();
-  std::vector<swicp_param> params;
-  for (const auto& [key, value] : stage.params) params.push_back({key.c_str(), value.c_str()});
-  swicp_create_args args{};
-  args.struct_size = sizeof(args);
-  args.stage_name = stage.name.c_str();
-  args.params = params.data();
-  args.param_count = params.size();
-  try {
-    const plugin::Params checked(args, d.params, d.param_count);
-  } catch (const plugin::PluginError& e) {
-    std::string message = e.what();
-    const std::string prefix = plugin::kBadParameterPrefix;
-    if (message.starts_with(prefix)) message.erase(0, prefix.size());
-    throw WeightError(Kind::bad_parameter, at(config, entryLine(config, stage, message)) + message);
+  const IniSection* section = config.section(std::string(kStagePrefix) + stage.name);
+  for (const auto& [key, value] : stage.params) {
+    const swicp_param param{key.c_str(), value.c_str()};
+    swicp_create_args args{};
+    args.struct_size = sizeof(args);
+    args.stage_name = stage.name.c_str();
+    args.params = &param;
+    args.param_count = 1;
+    try {
+      const plugin::Params checked(args, d.params, d.param_count);
+    } catch (const plugin::PluginError& e) {
+      std::string message = e.what();
+      const std::string prefix = plugin::kBadParameterPrefix;
+      if (message.starts_with(prefix)) message.erase(0, prefix.size());
+      const IniEntry* entry = section != nullptr ? section->find(key) : nullptr;
+      throw WeightError(Kind::bad_parameter, at(config, entry != nullptr ? entry->line : 0) + message);
+    }
   }
 }
 

@@ -7,16 +7,12 @@
 
 namespace swicp {
 class IniDocument;
-}
+struct ConfigKey;
+template <typename Settings>
+class KeyTable;
+}  // namespace swicp
 
 namespace swicp::map {
-
-/// One documented [map] key, for `--help` texts and "did you mean" suggestions.
-struct ConfigKeyDoc {
-  std::string name;
-  std::string default_value;
-  std::string description;
-};
 
 struct VoxelMapConfig {
   /// Edge of the cubic voxels the map is hashed into (m).
@@ -42,15 +38,17 @@ struct VoxelMapConfig {
   /// the PCAs a dense, steadily re-observed map would otherwise repeat every frame (docs/performance.md).
   std::size_t normal_refresh_changes = 3;
 
-  /// Throws swicp::Error "[map] <key>: <problem>" for the first bad value.
+  /// Throws swicp::Error "map.<key> = <value> ..." for the first value out of its range.
   void validate() const;
 
   /// Reads the [map] section (all keys optional; defaults above). Unknown keys and bad values throw
-  /// swicp::Error "<file>:<line>: [map] <key>: ..." (with a suggestion for a misspelt key).
-  static VoxelMapConfig fromIni(const IniDocument& doc, const std::string& section = "map");
+  /// swicp::Error "<file>:<line>: map.<key> ..." (with a suggestion for a misspelt key).
+  static VoxelMapConfig fromIni(const IniDocument& doc);
 
-  /// Every key fromIni() accepts, with its default and meaning.
-  static const std::vector<ConfigKeyDoc>& keys();
+  /// Every key fromIni() accepts, with its default, range and meaning.
+  static std::vector<ConfigKey> keys();
+  /// The [map] rows of the configuration's key table (swicp/core/key_table.hpp).
+  static const KeyTable<VoxelMapConfig>& table();
 };
 
 }  // namespace swicp::map

@@ -1,14 +1,16 @@
 #pragma once
 // The odometry runner's configuration: one aggregate with defaults, split per module, parsed strictly
-// from the [odometry], [map] and [registration] sections of an INI file ([map] by
-// swicp::map::VoxelMapConfig::fromIni). Every key is described by one row of configKeys() (section,
-// key, default, range, doc): the CLI's --help and docs/config.md are generated from / checked against it.
+// from the [odometry], [map] and [registration] sections of an INI file. Each section is one
+// swicp::KeyTable (core/key_table.hpp; [map]'s is the map module's own), whose rows (key, type,
+// default, range, doc) parse and validate it and give configKeys(): the CLI's --help and docs/config.md
+// are generated from / checked against the same rows.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "swicp/core/ini.hpp"
+#include "swicp/core/key_table.hpp"
 #include "swicp/map/voxel_map_config.hpp"
 
 namespace swicp::odometry {
@@ -75,18 +77,7 @@ struct OdometryConfig {
   RegistrationSettings registration;
 };
 
-/// One documented key.
-struct ConfigKey {
-  std::string section;
-  std::string key;
-  std::string default_value;  // as written in an INI file
-  std::string range;          // human readable, e.g. "[0.01, 10]"
-  std::string doc;
-  [[nodiscard]] std::string name() const { return section + "." + key; }
-  /// Its row of docs/config.md's key table: | `name` | `default` | range | doc |, with every '|' inside a
-  /// cell escaped ("auto | [0.05, 50]", "true|false" would otherwise end the cell).
-  [[nodiscard]] std::string markdownRow() const;
-};
+using swicp::ConfigKey;
 
 /// Every key of the three sections this module owns, in documentation order.
 const std::vector<ConfigKey>& configKeys();

@@ -58,8 +58,8 @@ class ElevationCalibrator {
   [[nodiscard]] const ElevationBiasEstimate& estimate() const { return estimate_; }
 
   /// An accepted frame: `map_points` (dense) and `source` (sparse) in the sensor frame, deskewed and
-  /// corrected by `applied_deg` in total; `pose` its registered pose.
-  void observe(const Cloud& map_points, const Cloud& source, const Eigen::Isometry3d& pose, double applied_deg);
+  /// corrected by correctionDeg() in total; `pose` its registered pose.
+  void observe(const Cloud& map_points, const Cloud& source, const Eigen::Isometry3d& pose);
   /// After a map reset the odometry's poses no longer relate the kept scan to the next: drop it.
   void forgetKeyframe() { keyframe_.reset(); }
 

@@ -137,8 +137,12 @@ class SemanticICP : public pcl::Registration<PointSource, MapPoint, float> {
  private:
   struct Workspace;
   bool fail(RegistrationFailure reason, const std::string& why, const Matrix4& guess);
+  // One iteration: match (the batch from the moved source), weigh (the weight function), solve.
   bool iterate(Workspace& ws, Eigen::Isometry3d& pose, int iteration, const Matrix4& guess);
+  void match(Workspace& ws, const Eigen::Isometry3d& pose);
   bool computeWeights(Workspace& ws, int iteration);
+  void keepWeightedCorrespondences(const Workspace& ws);
+  bool solve(const Workspace& ws, Eigen::Isometry3d& pose, int iteration, const Matrix4& guess);
 
   typename registration::MapCorrespondenceEstimation<PointSource>::Ptr correspondence_search_;
   WeightFunction weight_function_;

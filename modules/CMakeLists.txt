@@ -1,6 +1,7 @@
-# Modules in dependency order: core <- io, eval, map, weighting <- registration <- odometry; sim uses io.
+# Modules in dependency order: core <- io, eval, map, weighting <- registration <- odometry <- output;
+# sim uses io.
 # A missing module is an error here, not a smaller build that silently drops its apps and tests.
-foreach(module core io eval weighting map registration sim odometry)
+foreach(module core io eval weighting map registration sim odometry output)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     message(FATAL_ERROR "modules/${module}/CMakeLists.txt missing: every module is required")
   endif()

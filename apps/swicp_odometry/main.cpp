@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -14,7 +15,10 @@
 #include "swicp/core/spelling.hpp"
 #include "swicp/odometry/config.hpp"
 #include "swicp/odometry/runner.hpp"
+#include "swicp/output/output_folder.hpp"
 #include "swicp/weighting/weight_pipeline.hpp"
+
+#include "console_report.hpp"
 
 namespace po = boost::program_options;
 
@@ -76,14 +80,10 @@ std::string required(const po::variables_map& vm, const char* name) {
 swicp::odometry::RunOptions runOptions(const po::variables_map& vm) {
   swicp::odometry::RunOptions run;
   run.sequence = required(vm, "sequence");
-  run.output = required(vm, "output");
   if (vm.count("config") != 0) run.config = vm["config"].as<std::string>();
   run.start = vm["start"].as<std::size_t>();
   if (vm.count("end") != 0) run.end = vm["end"].as<std::size_t>();
   run.threads = vm["threads"].as<unsigned>();
-  run.quiet = vm.count("quiet") != 0;
-  run.save_map = vm.count("save-map") != 0;
-  run.progress = isatty(STDERR_FILENO) != 0;
   if (vm.count("plugin-dir") != 0) {
     for (const auto& dir : vm["plugin-dir"].as<std::vector<std::string>>()) run.plugin_dirs.emplace_back(dir);
   }
@@ -137,12 +137,17 @@ int main(int argc, char** argv) {
   }
   try {
     const swicp::odometry::RunOptions options = runOptions(vm);
+    const std::filesystem::path output = required(vm, "output");
+    const bool quiet = vm.count("quiet") != 0;
     swicp::WeightPipeline::setVerbose(vm.count("verbose") != 0);
-    const auto summary = swicp::odometry::runSequence(options);
-    if (!options.quiet) {
+    swicp::app::ConsoleReport console(isatty(STDERR_FILENO) != 0, output / "poses.txt");
+    std::vector<swicp::odometry::RunObserver*> also;
+    if (!quiet) also.push_back(&console);
+    const auto summary = swicp::output::runToFolder(options, output, vm.count("save-map") != 0, also);
+    if (!quiet) {
       std::cout << "frames " << summary.frames << ", fallbacks " << summary.fallbacks << ", degenerate "
                 << summary.degenerate << ", runtime median " << summary.median_ms << " ms, p95 " << summary.p95_ms
-                << " ms; config " << summary.config_file.string() << "; outputs in " << options.output.string() << '\n';
+                << " ms; config " << summary.config_file.string() << "; outputs in " << output.string() << '\n';
     }
   } catch (const po::error& e) {
     std::cerr << "swicp_odometry: " << e.what() << '\n';

@@ -16,7 +16,7 @@ namespace swicp::python {
 
 namespace {
 
-/// One frames.csv row as a dict with the file's column names (FramesCsvWriter), unrounded, plus the
+/// One frames.csv row as a dict with the file's column names (swicp::output::FramesCsvWriter), unrounded, plus the
 /// registration's failure text ("detail") and the pose. A template so that columns which only some
 /// versions of FrameResult have (the recovery search's) are included exactly when the field exists;
 /// test_odometry.py checks the keys against the header swicp_odometry writes.

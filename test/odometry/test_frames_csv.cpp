@@ -8,7 +8,7 @@
 
 #include "swicp/core/error.hpp"
 #include "swicp/core/ini.hpp"
-#include "swicp/odometry/frame_result.hpp"
+#include "swicp/output/frames_csv.hpp"
 
 namespace {
 
@@ -23,7 +23,7 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   // Unique per process: two builds' suites may run at once on one machine.
   const auto file =
       std::filesystem::temp_directory_path() / ("swicp_test_frames_" + std::to_string(::getpid()) + ".csv");
-  swicp::odometry::FramesCsvWriter writer;
+  swicp::output::FramesCsvWriter writer;
   writer.open(file);
   swicp::odometry::FrameResult r;
   r.frame = 7;
@@ -66,7 +66,7 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
 TEST(FramesCsv, ReportedStateGetsAColumnPerNameAndAnEmptyCellWhenAFrameLacksIt) {
   const auto file =
       std::filesystem::temp_directory_path() / ("swicp_test_frames_state_" + std::to_string(::getpid()) + ".csv");
-  swicp::odometry::FramesCsvWriter writer;
+  swicp::output::FramesCsvWriter writer;
   writer.open(file, {"adaptive.lambda_structure", "adaptive.lambda_vegetation"});
   swicp::odometry::FrameResult r;
   r.weight_state = {{"adaptive.lambda_vegetation", 0.25}, {"adaptive.lambda_structure", 1.5}};
@@ -82,7 +82,7 @@ TEST(FramesCsv, ReportedStateGetsAColumnPerNameAndAnEmptyCellWhenAFrameLacksIt) 
 }
 
 TEST(FramesCsv, UnwritableFolderIsAnError) {
-  swicp::odometry::FramesCsvWriter writer;
+  swicp::output::FramesCsvWriter writer;
   EXPECT_THROW(writer.open("/nonexistent_dir_swicp/frames.csv"), swicp::Error);
 }
 

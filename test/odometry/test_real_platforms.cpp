@@ -70,8 +70,6 @@ RealRun runDefaults(const std::string& folder, std::optional<std::size_t> end = 
   swicp::odometry::RunOptions options;
   options.sequence = kData / folder;
   options.end = end;
-  options.output = fs::temp_directory_path() / ("swicp_real_" + folder + "_" + std::to_string(::getpid()));
-  options.quiet = true;
   const swicp::odometry::RunSummary summary = swicp::odometry::runSequence(options);
   const auto sequence = swicp::io::Sequence::open(options.sequence);
   RealRun run;
@@ -80,7 +78,6 @@ RealRun runDefaults(const std::string& folder, std::optional<std::size_t> end = 
   for (std::size_t i = 1; i < run.frames.size(); ++i) {
     if (run.frames[i].fallback && run.errors.reference_step[i - 1] <= 20.0) ++run.rejected_small_steps;
   }
-  fs::remove_all(options.output);
   return run;
 }
 

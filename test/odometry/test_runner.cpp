@@ -10,14 +10,21 @@
 #include "swicp/io/poses.hpp"
 #include "swicp/io/scan_io.hpp"
 #include "swicp/odometry/runner.hpp"
+#include "swicp/output/output_folder.hpp"
 #include "synthetic_scene.hpp"
 #include "shared_data.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using swicp::odometry::RunOptions;
-using swicp::odometry::runSequence;
+/// What swicp_odometry runs: the runner's options and the folder it writes.
+struct RunOptions : swicp::odometry::RunOptions {
+  fs::path output;
+};
+
+swicp::odometry::RunSummary runSequence(const RunOptions& options) {
+  return swicp::output::runToFolder(options, options.output);
+}
 
 /// A per-process scratch folder: ctest runs each test case as its own process, possibly in parallel,
 /// and a suite fixture in two processes must not rewrite the same sequence under each other.
@@ -77,7 +84,6 @@ RunOptions optionsFor(const fs::path& sequence, const std::string& out_name) {
   o.config = writeConfig(out_name, sceneConfig());
   o.output = testTemp() / ("swicp_odometry_out_" + out_name);
   fs::remove_all(o.output);
-  o.quiet = true;
   return o;
 }
 
@@ -216,7 +222,6 @@ TEST(RunnerRealData, KittiScansMoveLikeOtherIcpImplementations) {
   RunOptions options;
   options.sequence = sequence;
   options.output = fs::temp_directory_path() / ("swicp_odometry_out_kitti6_" + std::to_string(::getpid()));
-  options.quiet = true;
   options.config = fs::path(SWICP_SOURCE_DIR) / "configs" / "semantickitti" / "uniform.ini";
   const auto summary = runSequence(options);
   ASSERT_EQ(summary.poses_lidar.size(), 6U);

@@ -11,7 +11,7 @@ endforeach()
 # Writers under a full disk / unwritable folder (io, frames.csv), and the CLI contract end to end
 # (exit code, one-line error, outputs so far parseable).
 list(APPEND reliability_sources test_disk_full.cpp test_app_errors.cpp)
-list(APPEND reliability_libs swicp::io swicp::odometry)
+list(APPEND reliability_libs swicp::io swicp::odometry swicp::output)
 list(REMOVE_DUPLICATES reliability_libs)
 swicp_add_test(test_reliability SOURCES ${reliability_sources} LIBS ${reliability_libs})
 target_include_directories(test_reliability PRIVATE "${PROJECT_SOURCE_DIR}/fuzz")

@@ -19,7 +19,7 @@
 #include "swicp/core/error.hpp"
 #include "swicp/io/poses.hpp"
 #include "swicp/io/scan_io.hpp"
-#include "swicp/odometry/frame_result.hpp"
+#include "swicp/output/frames_csv.hpp"
 
 namespace {
 
@@ -101,7 +101,7 @@ TEST_F(DevFull, StreamingPoseWritersFailAtTheFirstAppend) {
 
 TEST_F(DevFull, FramesCsvFailsNamingTheFile) {
   expectNamesDevFull([] {
-    swicp::odometry::FramesCsvWriter writer;
+    swicp::output::FramesCsvWriter writer;
     writer.open(kFull);
     writer.append(swicp::odometry::FrameResult{});
   });

@@ -1,11 +1,8 @@
 #pragma once
-// What the pipeline reports about one frame, and the frames.csv writer (one row per frame, flushed
-// per row so an interrupted run leaves a parseable file).
+// What the pipeline reports about one frame (frames.csv's columns: swicp/output/frames_csv.hpp).
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -14,7 +11,6 @@
 #include <Eigen/Geometry>
 
 #include "swicp/core/label_map.hpp"
-#include "swicp/io/line_appender.hpp"
 
 namespace swicp::odometry {
 
@@ -69,18 +65,6 @@ struct FrameResult {
   ElevationBiasEstimate elevation;  // odometry.elevation_calibration's state after this frame (zeros when off)
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // sensor pose in the (LiDAR) world frame
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
-};
-
-/// frames.csv: a header naming one weight column per category (and one per reported state value, named
-/// "<stage>.<name>"), then one flushed row per frame.
-class FramesCsvWriter {
- public:
-  void open(const std::filesystem::path& file, std::vector<std::string> state_names = {});
-  void append(const FrameResult& result);
-
- private:
-  io::LineAppender out_;
-  std::vector<std::string> state_names_;
 };
 
 }  // namespace swicp::odometry

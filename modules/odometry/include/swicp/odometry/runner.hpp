@@ -1,6 +1,8 @@
 #pragma once
-// Runs the odometry pipeline over a sequence folder and writes every output file of swicp_odometry.
-// The CLI is a thin shell around runSequence(); tests call it directly.
+// Runs the odometry pipeline over a sequence folder: poses in the ground truth's frame, a summary and,
+// with ground truth, the metrics. It writes no file and prints nothing; what happens with each frame is
+// up to the RunObservers the caller passes: swicp/output/output_folder.hpp writes swicp_odometry's
+// files, the CLI adds its console report, the tests need neither.
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -9,20 +11,20 @@
 
 #include "swicp/eval/report.hpp"
 #include "swicp/io/poses.hpp"
+#include "swicp/io/sequence.hpp"
+#include "swicp/map/voxel_map.hpp"
+#include "swicp/odometry/config.hpp"
 #include "swicp/odometry/frame_result.hpp"
+#include "swicp/odometry/scan_scale.hpp"
 
 namespace swicp::odometry {
 
 struct RunOptions {
   std::filesystem::path sequence;
   std::optional<std::filesystem::path> config;  // default: configs/<ontology>/default.ini
-  std::filesystem::path output;
   std::size_t start = 0;
   std::optional<std::size_t> end;  // exclusive; default: the sequence's size
   unsigned threads = 1;
-  bool quiet = false;
-  bool save_map = false;                           // or odometry.save_map in the config
-  bool progress = false;                           // a progress line on stderr (the CLI sets it on a TTY)
   std::vector<std::string> overrides;              // "section.key=value", applied after the file
   std::vector<std::filesystem::path> plugin_dirs;  // extra weight-plugin directories
 };
@@ -55,10 +57,48 @@ struct FrameConvention {
 /// The config file the runner uses for a sequence when --config is omitted.
 std::filesystem::path defaultConfigFor(const std::string& ontology);
 
-/// Processes frames [start, end) and writes into options.output: poses.txt, poses_lidar.txt,
-/// poses_tum.txt, frames.csv (all appended and flushed per frame), optionally map.pcd and, with ground
-/// truth, metrics.json and trajectory.svg. Bad input throws swicp::Error naming the file; whatever was
-/// written before stays valid.
-RunSummary runSequence(const RunOptions& options);
+/// What a run is about to process: told once, after the config is read and before the first frame.
+struct RunStart {
+  const io::Sequence& sequence;
+  const OdometryConfig& config;
+  const std::filesystem::path& config_file;
+  std::size_t start;  // frames [start, end)
+  std::size_t end;
+  std::vector<std::string> state_names;  // the weight stages' state columns ("<stage>.<name>"), fixed per run
+};
+
+/// One processed frame.
+struct FrameDone {
+  std::size_t index;  // in the sequence
+  std::size_t done;   // frames processed so far, this one included
+  std::size_t total;
+  const FrameResult& result;
+  const Eigen::Isometry3d& pose_gt;  // result.pose in the ground truth's frame
+  double time;                       // s: times.txt, else index × odometry.scan_period
+  double elapsed_s;                  // wall time since the first frame started
+};
+
+/// What the run leaves besides its summary.
+struct RunEnd {
+  const io::Sequence& sequence;
+  const io::Trajectory* ground_truth;  // frames [start, end) of it; null without ground truth
+  const map::VoxelMap& map;            // the final local map
+};
+
+/// Told about a run as it goes. Each hook may throw (a full disk): the run stops with that error, and
+/// whatever an observer wrote before stays valid.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void started(const RunStart& /*start*/) {}
+  /// The sizes `auto` chose, once the first usable scan has set them.
+  virtual void scaleChosen(const ScanScale& /*scale*/) {}
+  virtual void frameDone(const FrameDone& /*frame*/) {}
+  virtual void finished(const RunSummary& /*summary*/, const RunEnd& /*end*/) {}
+};
+
+/// Processes frames [start, end), telling every observer (in order) about each step. Bad input throws
+/// swicp::Error naming the file.
+RunSummary runSequence(const RunOptions& options, const std::vector<RunObserver*>& observers = {});
 
 }  // namespace swicp::odometry

@@ -1,11 +1,11 @@
 // The only translation unit that instantiates PCL's PCD writer for MapPoint (costly to compile).
-#include "swicp/odometry/map_export.hpp"
+#include "swicp/output/map_pcd.hpp"
 
 #include <pcl/io/pcd_io.h>
 
 #include "swicp/core/error.hpp"
 
-namespace swicp::odometry {
+namespace swicp::output {
 
 void saveMapPcd(const std::filesystem::path& file, const map::VoxelMap& map) {
   const auto cloud = map.exportCloud();
@@ -14,4 +14,4 @@ void saveMapPcd(const std::filesystem::path& file, const map::VoxelMap& map) {
   if (writer.writeBinary(file.string(), cloud) != 0) fail(file, "cannot write map");
 }
 
-}  // namespace swicp::odometry
+}  // namespace swicp::output

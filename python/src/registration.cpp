@@ -15,14 +15,17 @@ namespace swicp::python {
 
 namespace {
 
+// The ICP defaults are SemanticICP's (registration::IcpSettings), so Python, C++ and the odometry agree.
+const registration::IcpSettings kIcpDefaults{};
+
 struct IcpSettings {
   double max_correspondence_distance = 1.0;
-  int max_iterations = 30;
+  int max_iterations = kIcpDefaults.max_iterations;
   unsigned min_correspondences = 20;
-  double degeneracy_threshold = 1e-3;
-  double translation_tolerance = 1e-5;
-  double rotation_tolerance = 1e-5;
-  int steps_per_iteration = 1;
+  double degeneracy_threshold = kIcpDefaults.degeneracy_threshold;
+  double translation_tolerance = kIcpDefaults.translation_epsilon;
+  double rotation_tolerance = kIcpDefaults.rotation_epsilon;
+  int steps_per_iteration = kIcpDefaults.steps_per_iteration;
   unsigned threads = 1;
   std::uint64_t frame = 0;
 };
@@ -172,10 +175,11 @@ void bindRegistration(py::module_& m) {
       py::kw_only(), py::arg("source_labels") = py::none(), py::arg("source_probs") = py::none(),
       py::arg("target_labels") = py::none(), py::arg("target_probs") = py::none(),
       py::arg("target_normals") = py::none(), py::arg("ontology") = py::none(),
-      py::arg("max_correspondence_distance") = 1.0, py::arg("max_iterations") = 30,
-      py::arg("min_correspondences") = 20U, py::arg("degeneracy_threshold") = 1e-3,
-      py::arg("translation_tolerance") = 1e-5, py::arg("rotation_tolerance") = 1e-5, py::arg("steps_per_iteration") = 1,
-      py::arg("threads") = 1U, py::arg("frame") = 0U,
+      py::arg("max_correspondence_distance") = 1.0, py::arg("max_iterations") = kIcpDefaults.max_iterations,
+      py::arg("min_correspondences") = 20U, py::arg("degeneracy_threshold") = kIcpDefaults.degeneracy_threshold,
+      py::arg("translation_tolerance") = kIcpDefaults.translation_epsilon,
+      py::arg("rotation_tolerance") = kIcpDefaults.rotation_epsilon,
+      py::arg("steps_per_iteration") = kIcpDefaults.steps_per_iteration, py::arg("threads") = 1U, py::arg("frame") = 0U,
       "Aligns source (sensor frame) to target; returns (4×4 transform, report dict). weights: None (uniform), "
       "a config file (its [pipeline]) or a callable(batch dict) -> N weights.");
 }

@@ -1,6 +1,8 @@
 // SemanticICP end to end on synthetic scenes with known transforms.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "scene_helpers.hpp"
 #include "swicp/map/voxel_map.hpp"
 #include "swicp/registration/semantic_icp.hpp"
@@ -59,6 +61,21 @@ INSTANTIATE_TEST_SUITE_P(Scenes, KnownTransform,
                            return std::string(std::get<0>(info.param) == Scene::room ? "room" : "boxes") + "_" +
                                   std::to_string(std::get<1>(info.param));
                          });
+
+// One set of defaults: a SemanticICP made by a PCL user starts where the odometry's [registration] does.
+TEST(SemanticIcp, StartsFromTheRegistrationSettingsDefaults) {
+  const registration::IcpSettings defaults;
+  SemanticICP<ScanPoint> icp;
+  EXPECT_EQ(icp.getMaximumIterations(), defaults.max_iterations);
+  EXPECT_DOUBLE_EQ(icp.getTransformationEpsilon(), defaults.translation_epsilon * defaults.translation_epsilon);
+  EXPECT_DOUBLE_EQ(icp.getTransformationRotationEpsilon(), std::cos(defaults.rotation_epsilon));
+  registration::IcpSettings changed;
+  changed.max_iterations = 7;
+  changed.translation_epsilon = 0.5;
+  icp.apply(changed);
+  EXPECT_EQ(icp.getMaximumIterations(), 7);
+  EXPECT_DOUBLE_EQ(icp.getTransformationEpsilon(), 0.25);
+}
 
 TEST(SemanticIcp, VoxelMapTargetRecoversMotion) {
   const MapCloud scene = roomScene(0.3);

@@ -99,22 +99,6 @@ const KeyTable<OdometrySettings>& odometryTable() {
   return table;
 }
 
-const KeyTable<RegistrationSettings>& registrationTable() {
-  using R = RegistrationSettings;
-  static const KeyTable<R> table = [] {
-    KeyTable<R> t("registration");
-    t.number("max_iterations", &R::max_iterations, 1, 1000, "ICP iterations per frame");
-    t.number("translation_epsilon", &R::translation_epsilon, 0.0, 1.0,
-             "stop when the translation update is below this (m)");
-    t.number("rotation_epsilon", &R::rotation_epsilon, 0.0, 1.0, "stop when the rotation update is below this (rad)");
-    t.number("degeneracy_threshold", &R::degeneracy_threshold, 0.0, 1.0,
-             "Hessian eigenvalue / largest eigenvalue below which a direction counts as unconstrained");
-    t.number("steps_per_iteration", &R::steps_per_iteration, 1, 20, "Gauss-Newton steps per correspondence search");
-    return t;
-  }();
-  return table;
-}
-
 void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
   static const std::vector<std::string> known = {"", "dataset", "odometry", "map", "registration", "pipeline"};
   if (std::find(known.begin(), known.end(), section.name) != known.end()) return;
@@ -136,7 +120,7 @@ const std::vector<std::string>& ownedSections() {
 const std::vector<ConfigKey>& configKeys() {
   static const std::vector<ConfigKey> keys = [] {
     std::vector<ConfigKey> out = odometryTable().keys();
-    for (auto&& section : {map::VoxelMapConfig::keys(), registrationTable().keys()})
+    for (auto&& section : {map::VoxelMapConfig::keys(), RegistrationSettings::table().keys()})
       out.insert(out.end(), section.begin(), section.end());
     return out;
   }();
@@ -148,7 +132,7 @@ OdometryConfig parseConfig(const IniDocument& doc) {
   for (const auto& section : doc.sections()) checkUnknownSection(doc, section);
   odometryTable().parse(doc, config.odometry);
   config.map = map::VoxelMapConfig::fromIni(doc);
-  registrationTable().parse(doc, config.registration);
+  RegistrationSettings::table().parse(doc, config.registration);
   return config;
 }
 

@@ -44,13 +44,9 @@ OdometryPipeline::OdometryPipeline(const OdometryConfig& config, std::optional<W
       threshold_(config.odometry.initial_threshold.value_or(kCarInitialThreshold), config.odometry.min_threshold,
                  config.odometry.max_threshold, config.odometry.min_motion, config.odometry.max_range),
       frame_period_(config.odometry.scan_period) {
-  const auto& r = config_.registration;
   icp_.setTargetMap(map_);
   icp_.setNumberOfThreads(threads);  // 0 = every hardware thread, as SemanticICP defines it
-  icp_.setMaximumIterations(r.max_iterations);
-  icp_.setConvergenceTolerances(r.translation_epsilon, r.rotation_epsilon);
-  icp_.setDegeneracyThreshold(r.degeneracy_threshold);
-  icp_.setStepsPerIteration(r.steps_per_iteration);
+  icp_.apply(config_.registration);
   // The pipeline applies its own (configurable) minimum; let the registration run down to 6 (a 6-DoF solve).
   icp_.setMinimumCorrespondences(6);
   if (weights_) {

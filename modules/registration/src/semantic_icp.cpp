@@ -111,13 +111,18 @@ template <typename PointSource>
 SemanticICP<PointSource>::SemanticICP()
     : correspondence_search_(std::make_shared<registration::MapCorrespondenceEstimation<PointSource>>()) {
   this->reg_name_ = "SemanticICP";
-  this->max_iterations_ = 30;
   this->corr_dist_threshold_ = 1.0;
   this->min_number_correspondences_ = 20;
   this->force_no_recompute_ = true;  // the correspondence search owns (and builds) the target index
-  solver_.max_iterations = 1;
-  solver_.degeneracy_ratio = 1e-3;
-  setConvergenceTolerances(1e-5, 1e-5);
+  apply(registration::IcpSettings{});
+}
+
+template <typename PointSource>
+void SemanticICP<PointSource>::apply(const registration::IcpSettings& settings) {
+  this->max_iterations_ = settings.max_iterations;
+  setConvergenceTolerances(settings.translation_epsilon, settings.rotation_epsilon);
+  solver_.degeneracy_ratio = settings.degeneracy_threshold;
+  solver_.max_iterations = settings.steps_per_iteration;
 }
 
 template <typename PointSource>

@@ -1,9 +1,9 @@
 #pragma once
 // The odometry runner's configuration: one aggregate with defaults, split per module, parsed strictly
 // from the [odometry], [map] and [registration] sections of an INI file. Each section is one
-// swicp::KeyTable (core/key_table.hpp; [map]'s is the map module's own), whose rows (key, type,
-// default, range, doc) parse and validate it and give configKeys(): the CLI's --help and docs/config.md
-// are generated from / checked against the same rows.
+// swicp::KeyTable (core/key_table.hpp; [map]'s and [registration]'s are the map's and the registration's own), whose
+// rows (key, type, default, range, doc) parse and validate it and give configKeys(): the CLI's --help and
+// docs/config.md are generated from / checked against the same rows.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,6 +12,7 @@
 #include "swicp/core/ini.hpp"
 #include "swicp/core/key_table.hpp"
 #include "swicp/map/voxel_map_config.hpp"
+#include "swicp/registration/icp_settings.hpp"
 
 namespace swicp::odometry {
 
@@ -61,15 +62,8 @@ struct OdometrySettings {
   bool pseudo_classes_on_labelled = false;  // ... and replace the labels of scans that carry them
 };
 
-/// The ICP loop (translated into SemanticICP setters by the pipeline).
-struct RegistrationSettings {
-  int max_iterations = 30;
-  double translation_epsilon =
-      1e-3;  // m; stop when the update is smaller (1e-4 cost ~60 % more iterations, no accuracy: docs/performance.md)
-  double rotation_epsilon = 1e-3;      // rad
-  double degeneracy_threshold = 1e-2;  // relative eigenvalue below which a direction is unconstrained
-  int steps_per_iteration = 1;         // Gauss-Newton steps per correspondence search
-};
+/// The ICP loop: the registration module's settings, whose defaults SemanticICP also starts from.
+using RegistrationSettings = registration::IcpSettings;
 
 struct OdometryConfig {
   OdometrySettings odometry;

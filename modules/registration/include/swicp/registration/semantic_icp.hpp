@@ -27,6 +27,7 @@
 #include <pcl/registration/registration.h>
 
 #include "swicp/core/point_types.hpp"
+#include "swicp/registration/icp_settings.hpp"
 #include "swicp/registration/map_correspondence_estimation.hpp"
 #include "swicp/registration/point_to_plane_solver.hpp"
 #include "swicp/weighting/plugin_api.h"
@@ -107,7 +108,10 @@ class SemanticICP : public pcl::Registration<PointSource, MapPoint, float> {
   void setFrameIndex(std::uint64_t frame) { frame_ = frame; }
   /// Threads for the correspondence search; 0 = all hardware threads. Results do not depend on it.
   void setNumberOfThreads(unsigned threads);
-  /// Directions whose eigenvalue is below ratio × the largest are held at the guess (default 1e-3).
+  /// max_iterations, the convergence tolerances, the degeneracy threshold and the steps per iteration at
+  /// once; the constructor applies IcpSettings{} (the odometry's [registration] defaults).
+  void apply(const registration::IcpSettings& settings);
+  /// Directions whose eigenvalue is below ratio × the largest are held at the guess (default 1e-2).
   void setDegeneracyThreshold(double ratio) { solver_.degeneracy_ratio = ratio; }
   /// Gauss-Newton steps per correspondence search (default 1: weights are re-evaluated every step).
   void setStepsPerIteration(int steps) { solver_.max_iterations = steps; }
@@ -115,7 +119,7 @@ class SemanticICP : public pcl::Registration<PointSource, MapPoint, float> {
   void setMinimumCorrespondences(unsigned count) { this->min_number_correspondences_ = count; }
   /// Converged when an update moves less than `translation` metres and turns less than `rotation`
   /// radians. Sets PCL's epsilons with PCL's meaning: transformation epsilon = squared translation,
-  /// rotation epsilon = cosine of the angle. Defaults 1e-5 m and 1e-5 rad.
+  /// rotation epsilon = cosine of the angle. Defaults 1e-3 m and 1e-3 rad.
   void setConvergenceTolerances(double translation, double rotation);
   /// k for target normal estimation in setInputTarget (default 10).
   void setNormalNeighbours(int k) { normal_neighbours_ = k; }

@@ -29,6 +29,13 @@ constexpr double kMinRange = 3.0;
 constexpr double kMaxCorrespondence = 1.0;
 constexpr int kMaxIterations = 30;
 
+/// docs/performance.md's registration numbers were measured with 1e-5 m / 1e-5 rad tolerances and a 1e-3
+/// degeneracy threshold (SemanticICP's defaults then); PCL's ICP below gets the same tolerances.
+void useBenchSettings(SemanticICP<>& icp) {
+  icp.setConvergenceTolerances(1e-5, 1e-5);
+  icp.setDegeneracyThreshold(1e-3);
+}
+
 struct Fixture {
   std::shared_ptr<map::VoxelMap> map;
   MapCloud::Ptr map_cloud;  // the map's points as a plain cloud (with the map's normals)
@@ -60,6 +67,7 @@ std::optional<Fixture> buildFixture() {
     }
     if (k > 0) {  // scan-to-map tracking to place the scan
       SemanticICP<> icp;
+      useBenchSettings(icp);
       icp.setMaxCorrespondenceDistance(2.0);
       icp.setTargetMap(f.map);
       const Eigen::Isometry3d coarse = alignOnce(icp, sparse, pose * velocity);
@@ -152,6 +160,7 @@ BENCHMARK(BM_Estimation)->Unit(benchmark::kMicrosecond)->UseRealTime();
 void BM_AlignSemanticIcp(benchmark::State& state) {
   REQUIRE_FIXTURE(state);
   SemanticICP<> icp;
+  useBenchSettings(icp);
   icp.setNumberOfThreads(static_cast<unsigned>(state.range(0)));
   icp.setMaxCorrespondenceDistance(kMaxCorrespondence);
   icp.setMaximumIterations(kMaxIterations);
@@ -212,7 +221,7 @@ void BM_AlignPclIcpWithNormals(benchmark::State& state) {
   icp.setInputTarget(target);
   icp.setMaxCorrespondenceDistance(kMaxCorrespondence);
   icp.setMaximumIterations(kMaxIterations);
-  icp.setTransformationEpsilon(1e-10);                // PCL: squared translation, as SemanticICP's 1e-5 m
+  icp.setTransformationEpsilon(1e-10);                // PCL: squared translation, as useBenchSettings' 1e-5 m
   icp.setTransformationRotationEpsilon(1.0 - 5e-11);  // cos(1e-5 rad)
   pcl::PointCloud<pcl::PointNormal> out;
   for (auto _ : state) {
@@ -220,6 +229,7 @@ void BM_AlignPclIcpWithNormals(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   SemanticICP<> ours;
+  useBenchSettings(ours);
   ours.setMaxCorrespondenceDistance(kMaxCorrespondence);
   ours.setMaximumIterations(kMaxIterations);
   ours.setTargetMap(fx->map);

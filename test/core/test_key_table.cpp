@@ -1,6 +1,7 @@
 // KeyTable: the one mechanism every configuration section declares its keys with.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -96,6 +97,9 @@ TEST(KeyTable, ValidateChecksSettingsBuiltInCode) {
   s.limit = 6;
   EXPECT_THROW(table().validate(s), Error);
   s = {};
+  s.size = std::numeric_limits<double>::quiet_NaN();  // NaN means "auto" only for auto keys
+  EXPECT_THROW(table().validate(s), Error);
+  s = {};
   s.size = 11.0;
   try {
     table().validate(s);
@@ -119,8 +123,11 @@ TEST(KeyTable, KeysDocumentDefaultsAndRangesInThePluginGrammar) {
 
 TEST(KeyTable, ADeclarationMistakeIsCaughtWhenTheTableIsBuilt) {
   KeyTable<Settings> k("demo");
+  EXPECT_THROW(k.relation(key_table::Relation::at_most, "size"), Error);  // nothing to attach it to
   k.number("size", &Settings::size, 0.0, 1.0, "x");
   EXPECT_THROW(k.number("size", &Settings::size, 0.0, 1.0, "again"), Error);
+  k.flag("enabled", &Settings::enabled, "a switch");
+  EXPECT_THROW(k.relation(key_table::Relation::at_most, "size"), Error);  // a flag has no number to compare
 }
 
 }  // namespace

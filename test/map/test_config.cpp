@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "swicp/core/error.hpp"
 #include "swicp/core/ini.hpp"
 #include "swicp/core/key_table.hpp"
@@ -32,6 +34,9 @@ TEST(VoxelMapConfig, BadValuesNameTheKey) {
   c = {};
   c.min_normal_neighbours = 11;  // more than normal_neighbours = 10
   EXPECT_NE(errorOf([&] { c.validate(); }).find("min_normal_neighbours"), std::string::npos);
+  c = {};
+  c.voxel_size = std::nan("");  // built in code: no parser rejected it
+  EXPECT_NE(errorOf([&] { c.validate(); }).find("voxel_size"), std::string::npos);
   c = {};
   c.reobservation_radius = 0.05;  // below min_spacing
   EXPECT_NE(errorOf([&] { c.validate(); }).find("reobservation_radius"), std::string::npos);

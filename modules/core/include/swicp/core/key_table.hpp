@@ -95,6 +95,7 @@ class KeyTable {
     const key_table::Interval range{min, max, false};
     Row row = makeRow(key, doc, "auto | " + range.text());
     row.interval = range;
+    row.automatic = true;
     row.value = [member](const Settings& s) {
       return (s.*member) ? *(s.*member) : std::numeric_limits<double>::quiet_NaN();
     };
@@ -153,6 +154,8 @@ class KeyTable {
   /// The key added last must also be below / at most / at least `scale` × the key `other` (a number or
   /// an "auto" key of this table; nothing is checked while either is auto).
   KeyTable& relation(key_table::Relation relation, const char* other, double scale = 1.0) {
+    if (rows_.empty() || !rows_.back().value)
+      throw Error("key table [" + section_ + "]: a relation follows a number key");
     Row& row = rows_.back();
     row.relations.push_back({relation, other, scale});
     row.range += ", " + relationText(row.relations.back());
@@ -192,6 +195,8 @@ class KeyTable {
       if (!row.value) continue;
       const std::string name = section_ + "." + row.key;
       const double v = row.value(settings);
+      // NaN is how an "auto" key says it is unset; anywhere else it is a bad value, not a skipped check.
+      if (std::isnan(v) && !row.automatic) throw Error(name + " = nan is not a finite number");
       if (!std::isnan(v)) row.interval.check(v, name);
       for (const Rule& rule : row.relations) {
         const std::string problem = broken(row, rule, settings);
@@ -224,6 +229,7 @@ class KeyTable {
   struct Row {
     std::string key, doc, range;
     key_table::Interval interval;                  // numbers only
+    bool automatic = false;                        // "auto" allowed (value() NaN when unset)
     std::function<double(const Settings&)> value;  // NaN while "auto"; empty for flags and choices
     std::function<std::string(const Settings&)> text;
     std::function<void(Settings&, const std::string&, const std::string&)> assign;

@@ -4,12 +4,9 @@
 #include <iostream>
 #include <string>
 
-#include "swicp/eval/report.hpp"
-
 namespace swicp::app {
 
-ConsoleReport::ConsoleReport(bool progress, std::filesystem::path poses_file)
-    : progress_(progress), poses_file_(std::move(poses_file)) {}
+ConsoleReport::ConsoleReport(bool progress) : progress_(progress) {}
 
 // A user whose scans are unlike the defaults' must see which sizes `auto` chose, and why.
 void ConsoleReport::scaleChosen(const odometry::ScanScale& scale) {
@@ -35,13 +32,6 @@ void ConsoleReport::frameDone(const odometry::FrameDone& frame) {
     if (frame.done == frame.total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
-}
-
-void ConsoleReport::finished(const odometry::RunSummary& summary, const odometry::RunEnd& /*end*/) {
-  if (!summary.metrics) return;
-  eval::EvaluationReport metrics = *summary.metrics;
-  metrics.est_file = poses_file_.string();
-  std::cout << eval::formatTable(metrics) << std::flush;
 }
 
 }  // namespace swicp::app

@@ -1,7 +1,6 @@
 #pragma once
 // What swicp_odometry prints while it runs: the sizes `auto` chose, every fallback with its reason,
-// a progress line on a terminal, and the metrics table at the end.
-#include <filesystem>
+// and a progress line on a terminal (main prints the metrics table from the run's summary).
 
 #include "swicp/odometry/runner.hpp"
 
@@ -9,17 +8,14 @@ namespace swicp::app {
 
 class ConsoleReport : public odometry::RunObserver {
  public:
-  /// `progress`: a self-overwriting progress line on stderr (for a terminal); `poses_file` is named
-  /// in the metrics table as the estimate.
-  ConsoleReport(bool progress, std::filesystem::path poses_file);
+  /// `progress`: a self-overwriting progress line on stderr (for a terminal).
+  explicit ConsoleReport(bool progress);
 
   void scaleChosen(const odometry::ScanScale& scale) override;
   void frameDone(const odometry::FrameDone& frame) override;
-  void finished(const odometry::RunSummary& summary, const odometry::RunEnd& end) override;
 
  private:
   bool progress_;
-  std::filesystem::path poses_file_;
 };
 
 }  // namespace swicp::app

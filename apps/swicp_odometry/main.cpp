@@ -13,6 +13,7 @@
 #include "swicp/core/error.hpp"
 #include "swicp/core/label_map.hpp"
 #include "swicp/core/spelling.hpp"
+#include "swicp/eval/report.hpp"
 #include "swicp/odometry/config.hpp"
 #include "swicp/odometry/runner.hpp"
 #include "swicp/output/output_folder.hpp"
@@ -140,11 +141,13 @@ int main(int argc, char** argv) {
     const std::filesystem::path output = required(vm, "output");
     const bool quiet = vm.count("quiet") != 0;
     swicp::WeightPipeline::setVerbose(vm.count("verbose") != 0);
-    swicp::app::ConsoleReport console(isatty(STDERR_FILENO) != 0, output / "poses.txt");
+    swicp::app::ConsoleReport console(isatty(STDERR_FILENO) != 0);
     std::vector<swicp::odometry::RunObserver*> also;
     if (!quiet) also.push_back(&console);
     const auto summary = swicp::output::runToFolder(options, output, vm.count("save-map") != 0, also);
     if (!quiet) {
+      // runToFolder's metrics name OUT/poses.txt as the estimate, as metrics.json does.
+      if (summary.metrics) std::cout << swicp::eval::formatTable(*summary.metrics);
       std::cout << "frames " << summary.frames << ", fallbacks " << summary.fallbacks << ", degenerate "
                 << summary.degenerate << ", runtime median " << summary.median_ms << " ms, p95 " << summary.p95_ms
                 << " ms; config " << summary.config_file.string() << "; outputs in " << output.string() << '\n';

@@ -30,14 +30,20 @@ std::string formatNumber(double value) {
   return out.str();
 }
 
-std::string place(const IniDocument& doc, std::size_t line, const std::string& section, const std::string& key) {
+std::string place(const IniDocument& doc, std::size_t line) {
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on a chain of temporaries here.
   std::string where = doc.path().string();
-  where += line == 0 ? " (override)" : ":" + std::to_string(line);
-  where += ": ";
-  where += section;
-  where += '.';
-  where += key;
+  if (line == 0) {
+    where += " (override)";
+  } else {
+    where += ':';
+    where += std::to_string(line);
+  }
   return where;
+}
+
+std::string place(const IniDocument& doc, std::size_t line, const std::string& section, const std::string& key) {
+  return place(doc, line) + ": " + section + '.' + key;
 }
 
 std::string unknownKey(const std::string& key, const std::vector<std::string>& known) {

@@ -100,20 +100,21 @@ const KeyTable<OdometrySettings>& odometryTable() {
 }
 
 void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
-  static const std::vector<std::string> known = {"", "dataset", "odometry", "map", "registration", "pipeline"};
+  // The sections this parser reads itself, besides the owned ones; [stage.*] belong to the weight pipeline.
+  std::vector<std::string> known = {"dataset", "pipeline"};
+  known.insert(known.end(), ownedSections().begin(), ownedSections().end());
+  if (section.name.empty() || section.name.rfind("stage.", 0) == 0) return;
   if (std::find(known.begin(), known.end(), section.name) != known.end()) return;
-  if (section.name.rfind("stage.", 0) == 0) return;
-  const std::string guess = closestMatch(section.name, {"dataset", "odometry", "map", "registration", "pipeline"});
-  const std::string place = section.line == 0 ? doc.path().string() + " (override)"
-                                              : doc.path().string() + ":" + std::to_string(section.line);
-  throw Error(place + ": unknown section [" + section.name + "]" +
+  const std::string guess = closestMatch(section.name, known);
+  throw Error(key_table::place(doc, section.line) + ": unknown section [" + section.name + "]" +
               (guess.empty() ? "" : " (did you mean [" + guess + "]?)"));
 }
 
 }  // namespace
 
 const std::vector<std::string>& ownedSections() {
-  static const std::vector<std::string> sections = {"odometry", "map", "registration"};
+  static const std::vector<std::string> sections = {odometryTable().section(), map::VoxelMapConfig::table().section(),
+                                                    RegistrationSettings::table().section()};
   return sections;
 }
 

@@ -40,6 +40,8 @@ namespace key_table {
 
 /// A number as the tables print it (shortest of the stream's default form: 0.1, 30, 1e+06).
 std::string formatNumber(double value);
+/// "<file>:<line>", or "<file> (override)" for a line set on the command line (line 0).
+std::string place(const IniDocument& doc, std::size_t line);
 /// "<file>:<line>: <section>.<key>", or "<file> (override): ..." for a value set on the command line.
 std::string place(const IniDocument& doc, std::size_t line, const std::string& section, const std::string& key);
 /// "unknown key '<key>' (did you mean '<closest>'?)" for a key that is not among `known`.

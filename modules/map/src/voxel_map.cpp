@@ -20,9 +20,13 @@ InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std
   InsertStats stats;
   const auto reobservation = static_cast<float>(config_.reobservation_radius);
   const auto spacing_sq = static_cast<float>(config_.min_spacing * config_.min_spacing);
-  for (const ScanPoint& p : world_points.points) {
-    const Eigen::Vector3f position(p.x, p.y, p.z);
-    if (!position.allFinite() || position.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+  const auto& points = world_points.points;
+  const auto position_of = [&points](std::size_t i) { return Eigen::Vector3f(points[i].x, points[i].y, points[i].z); };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    prefetchAhead(i, points.size(), position_of);
+    const ScanPoint& p = points[i];
+    const Eigen::Vector3f position = position_of(i);
+    if (!storable(position)) {
       ++stats.rejected_invalid;
       continue;
     }

@@ -60,7 +60,9 @@ std::size_t VoxelMap::recomputeDirtyNormals() {
   // wall time on a loaded machine (see docs/performance.md, Registration).
   const auto work = [this](std::size_t begin, std::size_t end) {
     std::vector<Candidate> scratch;
+    const auto position_of = [this, begin](std::size_t j) { return (*cloud_)[dirty_[begin + j]].getVector3fMap(); };
     for (std::size_t i = begin; i < end; ++i) {
+      prefetchAhead(i - begin, end - begin, position_of);
       estimateNormal(dirty_[i], scratch);
       is_dirty_[dirty_[i]] = 0;
     }

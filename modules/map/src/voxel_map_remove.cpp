@@ -45,30 +45,27 @@ std::vector<std::uint32_t> VoxelMap::detachFarPoints(const Eigen::Vector3f& cent
   const float radius_sq = radius * radius;
   const auto voxel_size = static_cast<float>(config_.voxel_size);
   std::vector<std::uint32_t> removed;
-  for (std::size_t i = 0; i < voxels_.size();) {
-    auto& item = voxels_.item(i);
+  std::vector<VoxelKey> emptied;
+  for (auto& [key, voxel] : voxels_) {
     float near_sq = 0.0F;
     float far_sq = 0.0F;
-    boxDistances(item.first, voxel_size, center, near_sq, far_sq);
-    auto& entries = item.second.entries;
-    if (far_sq > radius_sq) {  // not entirely inside: test its points
-      const auto beyond = [&](const Entry& e) {
-        return (Eigen::Vector3f(e.x, e.y, e.z) - center).squaredNorm() > radius_sq;
-      };
-      for (const Entry& e : entries) {
-        if (near_sq > radius_sq || beyond(e)) removed.push_back(e.index);
-      }
-      if (near_sq > radius_sq)
-        entries.clear();
-      else
-        entries.erase(std::remove_if(entries.begin(), entries.end(), beyond), entries.end());
+    boxDistances(key, voxel_size, center, near_sq, far_sq);
+    if (far_sq <= radius_sq) continue;  // entirely inside
+    auto& entries = voxel.entries;
+    const auto beyond = [&](const Entry& e) {
+      return (Eigen::Vector3f(e.x, e.y, e.z) - center).squaredNorm() > radius_sq;
+    };
+    for (const Entry& e : entries) {
+      if (near_sq > radius_sq || beyond(e)) removed.push_back(e.index);
     }
-    if (entries.empty()) {
-      voxels_.eraseAt(i);  // the last voxel moves to i: look at i again
-    } else {
-      ++i;
-    }
+    if (near_sq > radius_sq)
+      entries.clear();
+    else
+      entries.erase(std::remove_if(entries.begin(), entries.end(), beyond), entries.end());
+    if (entries.empty()) emptied.push_back(key);
   }
+  // Erasing shifts slots, so it waits until the walk is done.
+  for (const VoxelKey& key : emptied) voxels_.erase(key);
   return removed;
 }
 

@@ -67,7 +67,26 @@ void VoxelMap::nearestBatch(const std::vector<Eigen::Vector3f, Eigen::aligned_al
                             float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const {
   indices.assign(queries.size(), -1);
   sq_dists.assign(queries.size(), 0.0F);
-  for (std::size_t i = 0; i < queries.size(); ++i) indices[i] = nearest(queries[i], max_dist, &sq_dists[i]);
+  nearestBatch(queries.data(), queries.size(), max_dist, indices.data(), sq_dists.data());
+}
+
+void VoxelMap::nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
+                            float* sq_dists) const {
+  for (std::size_t i = 0; i < count; ++i) {
+    prefetchAhead(i, count, [queries](std::size_t j) { return queries[j]; });
+    indices[i] = nearest(queries[i], max_dist, &sq_dists[i]);
+  }
+}
+
+bool VoxelMap::storable(const Eigen::Vector3f& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
+
+void VoxelMap::prefetchSlot(const Eigen::Vector3f& q) const {
+  if (storable(q)) voxels_.prefetch(keyOf(q));
+}
+
+void VoxelMap::prefetchPoints(const Eigen::Vector3f& q) const {
+  if (!storable(q)) return;
+  if (const Voxel* voxel = voxels_.find(keyOf(q))) __builtin_prefetch(voxel->entries.data());
 }
 
 std::shared_ptr<const VoxelMap::KdTree> VoxelMap::kdtree() const {

@@ -16,7 +16,13 @@ namespace swicp::map::detail {
 
 using Offset = std::array<int, 3>;
 
-/// Squared lower bound, in voxel units, of the distance between a point in voxel 0 and voxel o.
+/// An offset of the block around the query's voxel, with the squared lower bound, in voxel units, of
+/// the distance between a point in voxel 0 and the offset voxel.
+struct BlockOffset {
+  Offset offset;
+  int lower_bound_cells;
+};
+
 inline int lowerBoundCells(const Offset& o) {
   int sum = 0;
   for (const int c : o) {
@@ -26,20 +32,20 @@ inline int lowerBoundCells(const Offset& o) {
   return sum;
 }
 
-inline std::vector<Offset> makeOffsets(int ring) {
-  std::vector<Offset> offsets;
+inline std::vector<BlockOffset> makeOffsets(int ring) {
+  std::vector<BlockOffset> offsets;
   for (int x = -ring; x <= ring; ++x) {
     for (int y = -ring; y <= ring; ++y) {
-      for (int z = -ring; z <= ring; ++z) offsets.push_back({x, y, z});
+      for (int z = -ring; z <= ring; ++z) offsets.push_back({{x, y, z}, lowerBoundCells({x, y, z})});
     }
   }
   // Sorted by the lower bound of the distance from any query in the centre voxel to the offset voxel
   // (then by closeness), so the walk can stop at the first offset beyond the current bound.
-  std::stable_sort(offsets.begin(), offsets.end(), [](const Offset& a, const Offset& b) {
-    const int la = lowerBoundCells(a);
-    const int lb = lowerBoundCells(b);
-    if (la != lb) return la < lb;
-    return a[0] * a[0] + a[1] * a[1] + a[2] * a[2] < b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+  std::stable_sort(offsets.begin(), offsets.end(), [](const BlockOffset& a, const BlockOffset& b) {
+    if (a.lower_bound_cells != b.lower_bound_cells) return a.lower_bound_cells < b.lower_bound_cells;
+    const Offset& p = a.offset;
+    const Offset& r = b.offset;
+    return p[0] * p[0] + p[1] * p[1] + p[2] * p[2] < r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
   });
   return offsets;
 }
@@ -49,28 +55,29 @@ inline std::vector<Offset> makeOffsets(int ring) {
 // query instead was a fifth of the run time in the first frames, while the threshold is still large.
 constexpr int kCachedRings = 8;
 
-inline const std::vector<Offset>& cachedOffsets(int ring) {
-  static const std::array<std::vector<Offset>, kCachedRings + 1> cache = [] {
-    std::array<std::vector<Offset>, kCachedRings + 1> c;
+inline const std::vector<BlockOffset>& cachedOffsets(int ring) {
+  static const std::array<std::vector<BlockOffset>, kCachedRings + 1> cache = [] {
+    std::array<std::vector<BlockOffset>, kCachedRings + 1> c;
     for (int r = 0; r <= kCachedRings; ++r) c[static_cast<std::size_t>(r)] = makeOffsets(r);
     return c;
   }();
   return cache[static_cast<std::size_t>(ring)];
 }
 
-/// Squared distance from q to the box of voxel k, which is grown by a margin so that a point that
-/// floor() put into k but float rounding puts a hair outside the box is never pruned wrongly.
-inline float boxGapSq(const VoxelKey& k, float voxel_size, const Eigen::Vector3f& q) {
+/// Squared distance from coordinate q to the slab of voxel index `cell` along one axis. The slab is
+/// grown by a margin so that a point that floor() put into the voxel but float rounding puts a hair
+/// outside it is never pruned wrongly.
+inline float slabGapSq(std::int32_t cell, float voxel_size, float q) {
   const float margin = 1e-3F * voxel_size;
-  const float lo[3] = {static_cast<float>(k.x) * voxel_size - margin, static_cast<float>(k.y) * voxel_size - margin,
-                       static_cast<float>(k.z) * voxel_size - margin};
+  const float lo = static_cast<float>(cell) * voxel_size - margin;
   const float size = voxel_size + 2.0F * margin;
-  float sum = 0.0F;
-  for (int a = 0; a < 3; ++a) {
-    const float gap = std::max({0.0F, lo[a] - q[a], q[a] - (lo[a] + size)});
-    sum += gap * gap;
-  }
-  return sum;
+  const float gap = std::max({0.0F, lo - q, q - (lo + size)});
+  return gap * gap;
+}
+
+/// Squared distance from q to the (grown) box of voxel k.
+inline float boxGapSq(const VoxelKey& k, float voxel_size, const Eigen::Vector3f& q) {
+  return slabGapSq(k.x, voxel_size, q.x()) + slabGapSq(k.y, voxel_size, q.y()) + slabGapSq(k.z, voxel_size, q.z());
 }
 
 /// Calls visit(voxel, gap_sq) for every voxel whose box lies within sqrt(*bound_sq) of q (the bound is
@@ -89,16 +96,28 @@ void forVoxelsNear(const Table& table, float voxel_size, float inverse_voxel_siz
   }
   const VoxelKey center = voxelOf(q.x(), q.y(), q.z(), inverse_voxel_size);
   const int ring = static_cast<int>(ring_d);
-  std::vector<Offset> uncached;
+  std::vector<BlockOffset> uncached;
   if (ring > kCachedRings) uncached = makeOffsets(ring);
-  const std::vector<Offset>& offsets = ring > kCachedRings ? uncached : cachedOffsets(ring);
-  const float cell_sq = voxel_size * voxel_size * (1.0F - 1e-3F);  // margin as in boxGapSq
-  for (const Offset& o : offsets) {
-    if (static_cast<float>(lowerBoundCells(o)) * cell_sq > *bound_sq) break;  // all later ones are farther
-    const VoxelKey k{center.x + o[0], center.y + o[1], center.z + o[2]};
-    const float gap = boxGapSq(k, voxel_size, q);
+  const std::vector<BlockOffset>& offsets = ring > kCachedRings ? uncached : cachedOffsets(ring);
+  // The box gap is a sum of per-axis slab gaps, and the block has only 2 ring + 1 slabs per axis:
+  // computing those once instead of three per offset was a large part of a query's arithmetic.
+  std::array<std::vector<float>, 3> slab_gap_sq;
+  std::array<std::array<float, 2 * kCachedRings + 1>, 3> cached_slab_gap_sq;  // filled below before any read
+  std::array<float*, 3> slab{};
+  for (int a = 0; a < 3; ++a) {
+    const auto axis = static_cast<std::size_t>(a);
+    if (ring > kCachedRings) slab_gap_sq[axis].resize(static_cast<std::size_t>(2 * ring + 1));
+    slab[axis] = ring > kCachedRings ? slab_gap_sq[axis].data() : cached_slab_gap_sq[axis].data();
+    const std::int32_t c = a == 0 ? center.x : a == 1 ? center.y : center.z;
+    for (int o = -ring; o <= ring; ++o) slab[axis][o + ring] = slabGapSq(c + o, voxel_size, q[a]);
+  }
+  const float cell_sq = voxel_size * voxel_size * (1.0F - 1e-3F);  // margin as in slabGapSq
+  for (const BlockOffset& b : offsets) {
+    if (static_cast<float>(b.lower_bound_cells) * cell_sq > *bound_sq) break;  // all later ones are farther
+    const Offset& o = b.offset;
+    const float gap = slab[0][o[0] + ring] + slab[1][o[1] + ring] + slab[2][o[2] + ring];
     if (gap > *bound_sq) continue;
-    if (const auto* voxel = table.find(k)) visit(*voxel, gap);
+    if (const auto* voxel = table.find({center.x + o[0], center.y + o[1], center.z + o[2]})) visit(*voxel, gap);
   }
 }
 

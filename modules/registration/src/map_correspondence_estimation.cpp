@@ -108,14 +108,17 @@ void MapCorrespondenceEstimation<PointSource>::queryAll(const Vector3fVector& qu
   sq_distance.assign(queries.size(), 0.0F);
   const float max_sq = max_distance * max_distance;
   detail::parallelChunks(queries.size(), threads_, [&](std::size_t begin, std::size_t end) {
+    if (map_) {  // non-finite queries find nothing
+      map_->nearestBatch(queries.data() + begin, end - begin, max_distance, match.data() + begin,
+                         sq_distance.data() + begin);
+      return;
+    }
     pcl::Indices index(1);
     std::vector<float> sq(1);
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3f& q = queries[i];
       if (!q.allFinite()) continue;
-      if (map_) {
-        match[i] = map_->nearest(q, max_distance, &sq_distance[i]);
-      } else if (this->tree_->nearestKSearch(queryPoint(q), 1, index, sq) > 0 && sq[0] <= max_sq) {
+      if (this->tree_->nearestKSearch(queryPoint(q), 1, index, sq) > 0 && sq[0] <= max_sq) {
         match[i] = index[0];
         sq_distance[i] = sq[0];
       }

@@ -87,6 +87,10 @@ class VoxelMap {
   /// nearest() for many queries; indices[i] = -1 and sq_dists[i] = 0 where none is within max_dist.
   void nearestBatch(const std::vector<Eigen::Vector3f, Eigen::aligned_allocator<Eigen::Vector3f>>& queries,
                     float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const;
+  /// The same over queries[0, count) into the caller's indices[0, count) and sq_dists[0, count), for callers
+  /// that split a batch; where no point is within max_dist, indices[i] = -1 and sq_dists[i] is left untouched.
+  void nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
+                    float* sq_dists) const;
 
   /// A KD-tree over a snapshot of points() (same indices), built on first use after each mutation;
   /// thread-safe; nullptr while the map is empty. A rebuild costs more than a voxel query ever saves
@@ -136,6 +140,21 @@ class VoxelMap {
   };
 
   [[nodiscard]] VoxelKey keyOf(const Eigen::Vector3f& p) const;
+  /// Finite and within ±kMaxCoordinate: the map may hold it, and its voxel index does not overflow.
+  [[nodiscard]] static bool storable(const Eigen::Vector3f& p);
+  // A query misses the cache twice per voxel it visits (the slot, then the voxel's points), and the
+  // queries of a batch do not depend on each other: fetching the home voxel's slot kSlotAhead queries
+  // early, and its points kPointsAhead queries early (once the slot is cached), hides both for that voxel.
+  static constexpr std::size_t kSlotAhead = 8;
+  static constexpr std::size_t kPointsAhead = 4;
+  void prefetchSlot(const Eigen::Vector3f& q) const;
+  void prefetchPoints(const Eigen::Vector3f& q) const;
+  /// Before working on item i of count: prefetches for the items kSlotAhead and kPointsAhead later.
+  template <typename PositionOf>
+  void prefetchAhead(std::size_t i, std::size_t count, PositionOf position_of) const {
+    if (i + kSlotAhead < count) prefetchSlot(position_of(i + kSlotAhead));
+    if (i + kPointsAhead < count) prefetchPoints(position_of(i + kPointsAhead));
+  }
   [[nodiscard]] int nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_dist) const;
   /// The k nearest within radius, ascending by (distance, index).
   void nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, std::vector<Candidate>& out) const;

@@ -1,10 +1,11 @@
 #pragma once
 // A flat hash table from voxel coordinates to per-voxel data: open addressing with linear probing
-// over a power-of-two slot array, values stored densely (so iteration is a plain array walk).
-// std::unordered_map was a third of the map's run time, spent chasing bucket and node pointers.
+// over a power-of-two slot array (at most half full), each value stored in its slot.
+// std::unordered_map was a third of the map's run time, spent chasing bucket and node pointers; a
+// separate dense value array still cost one dependent cache miss per voxel a query visits (slot, then
+// value, then the points), which is why values now live in the slots themselves.
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -20,20 +21,52 @@ class VoxelTable {
     Value second;
   };
 
-  [[nodiscard]] std::size_t size() const { return items_.size(); }
-  [[nodiscard]] bool empty() const { return items_.empty(); }
-  [[nodiscard]] auto begin() const { return items_.begin(); }
-  [[nodiscard]] auto end() const { return items_.end(); }
-  [[nodiscard]] auto begin() { return items_.begin(); }
-  [[nodiscard]] auto end() { return items_.end(); }
-  [[nodiscard]] Item& item(std::size_t i) { return items_[i]; }
+ private:
+  struct Slot {
+    Item item;
+    bool used = false;
+  };
+
+  /// Walks the used slots (in slot order, which depends on the keys only, not on insertion order).
+  template <typename SlotT, typename ItemT>
+  class Iterator {
+   public:
+    Iterator(SlotT* at, SlotT* end) : at_(at), end_(end) { skipUnused(); }
+    ItemT& operator*() const { return at_->item; }
+    ItemT* operator->() const { return &at_->item; }
+    Iterator& operator++() {
+      ++at_;
+      skipUnused();
+      return *this;
+    }
+    friend bool operator==(const Iterator& a, const Iterator& b) { return a.at_ == b.at_; }
+    friend bool operator!=(const Iterator& a, const Iterator& b) { return a.at_ != b.at_; }
+
+   private:
+    void skipUnused() {
+      while (at_ != end_ && !at_->used) ++at_;
+    }
+    SlotT* at_;
+    SlotT* end_;
+  };
+
+ public:
+  using iterator = Iterator<Slot, Item>;
+  using const_iterator = Iterator<const Slot, const Item>;
+
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  [[nodiscard]] const_iterator begin() const { return {slots_.data(), slots_.data() + slots_.size()}; }
+  [[nodiscard]] const_iterator end() const { return {slots_.data() + slots_.size(), slots_.data() + slots_.size()}; }
+  [[nodiscard]] iterator begin() { return {slots_.data(), slots_.data() + slots_.size()}; }
+  [[nodiscard]] iterator end() { return {slots_.data() + slots_.size(), slots_.data() + slots_.size()}; }
 
   [[nodiscard]] const Value* find(const VoxelKey& key) const {
     if (slots_.empty()) return nullptr;
     for (std::size_t s = home(key);; s = (s + 1) & mask_) {
       const Slot& slot = slots_[s];
-      if (slot.item == kEmpty) return nullptr;
-      if (slot.key == key) return &items_[slot.item].second;
+      if (!slot.used) return nullptr;
+      if (slot.item.first == key) return &slot.item.second;
     }
   }
   [[nodiscard]] Value* find(const VoxelKey& key) {
@@ -45,76 +78,73 @@ class VoxelTable {
     return *v;
   }
 
-  /// The value of key, default-constructed when new.
-  Value& operator[](const VoxelKey& key) {
-    if (Value* v = find(key)) return *v;
-    if (2 * (items_.size() + 1) > slots_.size()) rehash(slots_.empty() ? 64 : 2 * slots_.size());
-    std::size_t s = home(key);
-    while (slots_[s].item != kEmpty) s = (s + 1) & mask_;
-    slots_[s] = {key, static_cast<std::uint32_t>(items_.size())};
-    items_.push_back({key, Value{}});
-    return items_.back().second;
+  /// Asks the CPU to fetch key's home slot now, so that a find() a few queries later hits the cache.
+  void prefetch(const VoxelKey& key) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[home(key)]);
   }
 
-  /// Removes the i-th item; the last item takes its place (so iterate by index and do not advance).
-  void eraseAt(std::size_t i) {
-    const std::size_t s = slotOf(items_[i].first);
-    const std::size_t last = items_.size() - 1;
-    if (i != last) {
-      slots_[slotOf(items_[last].first)].item = static_cast<std::uint32_t>(i);
-      items_[i] = std::move(items_[last]);
+  /// The value of key, default-constructed when new. References to values stay valid until the next
+  /// insertion of a new key or erase().
+  Value& operator[](const VoxelKey& key) {
+    if (Value* v = find(key)) return *v;
+    if (2 * (size_ + 1) > slots_.size()) rehash(slots_.empty() ? 64 : 2 * slots_.size());
+    std::size_t s = home(key);
+    while (slots_[s].used) s = (s + 1) & mask_;
+    slots_[s].item = {key, Value{}};
+    slots_[s].used = true;
+    ++size_;
+    return slots_[s].item.second;
+  }
+
+  /// Removes key if present (iterators and references are invalidated).
+  void erase(const VoxelKey& key) {
+    if (slots_.empty()) return;
+    for (std::size_t s = home(key); slots_[s].used; s = (s + 1) & mask_) {
+      if (slots_[s].item.first == key) {
+        removeSlot(s);
+        --size_;
+        return;
+      }
     }
-    items_.pop_back();
-    removeSlot(s);
   }
 
   void clear() {
-    items_.clear();
     slots_.clear();
+    size_ = 0;
     mask_ = 0;
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
-  struct Slot {
-    VoxelKey key;
-    std::uint32_t item = kEmpty;
-  };
-
   [[nodiscard]] std::size_t home(const VoxelKey& key) const { return VoxelKeyHash{}(key)&mask_; }
-
-  [[nodiscard]] std::size_t slotOf(const VoxelKey& key) const {
-    std::size_t s = home(key);
-    while (!(slots_[s].key == key) || slots_[s].item == kEmpty) s = (s + 1) & mask_;
-    return s;
-  }
 
   /// Backward-shift deletion: later members of the probe run move up so lookups never stop early.
   void removeSlot(std::size_t hole) {
-    slots_[hole].item = kEmpty;
-    for (std::size_t s = (hole + 1) & mask_; slots_[s].item != kEmpty; s = (s + 1) & mask_) {
-      const std::size_t h = home(slots_[s].key);
+    slots_[hole] = Slot{};
+    for (std::size_t s = (hole + 1) & mask_; slots_[s].used; s = (s + 1) & mask_) {
+      const std::size_t h = home(slots_[s].item.first);
       // Move s into the hole unless its home lies cyclically in (hole, s].
       const bool stays = hole <= s ? (hole < h && h <= s) : (hole < h || h <= s);
       if (stays) continue;
-      slots_[hole] = slots_[s];
-      slots_[s].item = kEmpty;
+      slots_[hole] = std::move(slots_[s]);
+      slots_[s] = Slot{};
       hole = s;
     }
   }
 
   void rehash(std::size_t capacity) {
-    slots_.assign(capacity, Slot{});
+    std::vector<Slot> old(capacity);
+    old.swap(slots_);
     mask_ = capacity - 1;
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-      std::size_t s = home(items_[i].first);
-      while (slots_[s].item != kEmpty) s = (s + 1) & mask_;
-      slots_[s] = {items_[i].first, static_cast<std::uint32_t>(i)};
+    for (Slot& slot : old) {
+      if (!slot.used) continue;
+      std::size_t s = home(slot.item.first);
+      while (slots_[s].used) s = (s + 1) & mask_;
+      slots_[s] = std::move(slot);
     }
   }
 
   std::vector<Slot> slots_;
-  std::vector<Item> items_;
+  std::size_t size_ = 0;
   std::size_t mask_ = 0;
 };
 

@@ -7,7 +7,7 @@ import pytest
 import scipy.stats
 
 from conftest import read_jobs
-from swicp_sweep import specs, stats
+from swicp_sweep import run, specs, stats
 from swicp_sweep.errors import SweepError
 from swicp_sweep.plan import parse_seeds
 
@@ -159,3 +159,18 @@ def test_real_folders_run_once_with_their_datasets_config(sweep_tool, tmp_path):
     assert jobs["05_preset_a"]["seed"] is None and jobs["05_preset_a"]["sequence"]["path"] == str(kitti)
     assert jobs["05_preset_a"]["config_file"].endswith(os.path.join("semantickitti", "preset_a.ini"))
     assert jobs["00003_preset_a"]["config_file"].endswith(os.path.join("rellis3d", "preset_a.ini"))
+
+
+def test_run_order_round_robins_over_sequences_so_workers_simulate_in_parallel():
+    def job(label, seed, config):
+        sequence = {"kind": "sim", "scenario": label, "label": label, "seed": seed, "frames": 10,
+                    "ontology": "semantickitti"}
+        return {"id": f"{label}_s{seed}_{config}", "sequence": sequence}
+    planned = [job(label, seed, config) for label in ("a", "b") for seed in (1, 2) for config in ("u", "h", "p")]
+    planned.append({"id": "real_u", "sequence": {"kind": "real", "path": "/data/00"}})
+    order = [j["id"] for j in run.interleave_sequences(planned)]
+    assert sorted(order) == sorted(j["id"] for j in planned)  # nothing dropped or repeated
+    # Each of the five sequences once before any sequence a second time, in the plan's order.
+    assert order[:5] == ["a_s1_u", "a_s2_u", "b_s1_u", "b_s2_u", "real_u"]
+    assert order[5:9] == ["a_s1_h", "a_s2_h", "b_s1_h", "b_s2_h"]
+    assert order[-4:] == ["a_s1_p", "a_s2_p", "b_s1_p", "b_s2_p"]

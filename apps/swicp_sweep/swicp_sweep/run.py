@@ -2,7 +2,7 @@
 import os
 import sys
 
-from . import layout
+from . import layout, specs
 from .backends import BACKENDS
 from .errors import EXIT_FAILED_JOBS
 from .fileio import read_json
@@ -13,13 +13,30 @@ def command_run(args):
     sweep = os.path.abspath(args.sweep)
     layout.load_plan(sweep)
     jobs = layout.load_jobs(sweep)
-    todo = [job for job in jobs if layout.job_state(sweep, job) != "done"]
+    todo = interleave_sequences([job for job in jobs if layout.job_state(sweep, job) != "done"])
     print(f"swicp_sweep: {len(jobs)} jobs, {len(jobs) - len(todo)} done already, {len(todo)} to run "
           f"({args.backend} backend)", flush=True)
     if todo:
         with Progress(sweep, jobs, interval=args.progress_interval):
             BACKENDS[args.backend](sweep, [job["id"] for job in todo], args)
     return report_outcome(sweep, jobs, args.backend, [job["id"] for job in todo])
+
+
+def interleave_sequences(jobs):
+    """The jobs round-robin over their sequences, keeping the plan's order otherwise.
+
+    The plan lists a sequence's configs one after another, so N workers taking jobs in that order all
+    wanted the same not-yet-simulated sequence, and N - 1 of them waited on its lock: simulation, the
+    slower half of a sweep, ran on one core. Interleaved, the first N jobs need N different sequences.
+    """
+    seen = {}
+    ranked = []
+    for position, job in enumerate(jobs):
+        sequence = job["sequence"]
+        key = sequence["path"] if sequence["kind"] == "real" else specs.cache_key(sequence)
+        ranked.append((seen.get(key, 0), position, job))
+        seen[key] = seen.get(key, 0) + 1
+    return [job for _, _, job in sorted(ranked, key=lambda r: r[:2])]
 
 
 def report_outcome(sweep, jobs, backend, submitted):

@@ -46,7 +46,9 @@ std::vector<std::uint32_t> VoxelMap::detachFarPoints(const Eigen::Vector3f& cent
   const auto voxel_size = static_cast<float>(config_.voxel_size);
   std::vector<std::uint32_t> removed;
   std::vector<VoxelKey> emptied;
-  for (auto& [key, voxel] : voxels_) {
+  for (auto& item : voxels_) {
+    const VoxelKey& key = item.first;  // a key changed in place would be lost to its hash slot
+    Voxel& voxel = item.second;
     float near_sq = 0.0F;
     float far_sq = 0.0F;
     boxDistances(key, voxel_size, center, near_sq, far_sq);

@@ -81,13 +81,14 @@ inline float boxGapSq(const VoxelKey& k, float voxel_size, const Eigen::Vector3f
 }
 
 /// Calls visit(voxel, gap_sq) for every voxel whose box lies within sqrt(*bound_sq) of q (the bound is
-/// re-read before each voxel). Scans the whole table instead when the block would be larger than it.
+/// re-read before each voxel). Walks the whole table instead when the block has more voxels than the
+/// table has slots.
 template <typename Table, typename Visit>
 void forVoxelsNear(const Table& table, float voxel_size, float inverse_voxel_size, const Eigen::Vector3f& q,
                    const float* bound_sq, Visit&& visit) {
   const double ring_d = std::ceil(std::sqrt(static_cast<double>(*bound_sq)) / static_cast<double>(voxel_size));
   const double side = 2.0 * ring_d + 1.0;
-  if (side * side * side > static_cast<double>(table.size())) {
+  if (side * side * side > static_cast<double>(table.capacity())) {
     for (const auto& item : table) {
       const float gap = boxGapSq(item.first, voxel_size, q);
       if (gap <= *bound_sq) visit(item.second, gap);

@@ -27,7 +27,8 @@ class VoxelTable {
     bool used = false;
   };
 
-  /// Walks the used slots (in slot order, which depends on the keys only, not on insertion order).
+  /// Walks the used slots in slot order, which depends on the keys, the capacity and the history of
+  /// inserts and erases: callers must not rely on it.
   template <typename SlotT, typename ItemT>
   class Iterator {
    public:
@@ -56,6 +57,8 @@ class VoxelTable {
 
   [[nodiscard]] std::size_t size() const { return size_; }
   [[nodiscard]] bool empty() const { return size_ == 0; }
+  /// Slots (what a full walk visits): at least twice size(), and never shrinking.
+  [[nodiscard]] std::size_t capacity() const { return slots_.size(); }
   [[nodiscard]] const_iterator begin() const { return {slots_.data(), slots_.data() + slots_.size()}; }
   [[nodiscard]] const_iterator end() const { return {slots_.data() + slots_.size(), slots_.data() + slots_.size()}; }
   [[nodiscard]] iterator begin() { return {slots_.data(), slots_.data() + slots_.size()}; }

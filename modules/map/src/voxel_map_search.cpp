@@ -65,7 +65,7 @@ void VoxelMap::nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, s
 
 void VoxelMap::nearestBatch(const std::vector<Eigen::Vector3f, Eigen::aligned_allocator<Eigen::Vector3f>>& queries,
                             float max_dist, std::vector<int>& indices, std::vector<float>& sq_dists) const {
-  indices.assign(queries.size(), -1);
+  indices.resize(queries.size());  // every index is written below
   sq_dists.assign(queries.size(), 0.0F);
   nearestBatch(queries.data(), queries.size(), max_dist, indices.data(), sq_dists.data());
 }

@@ -102,21 +102,20 @@ void forVoxelsNear(const Table& table, float voxel_size, float inverse_voxel_siz
   const std::vector<BlockOffset>& offsets = ring > kCachedRings ? uncached : cachedOffsets(ring);
   // The box gap is a sum of per-axis slab gaps, and the block has only 2 ring + 1 slabs per axis:
   // computing those once instead of three per offset was a large part of a query's arithmetic.
-  std::array<std::vector<float>, 3> slab_gap_sq;
-  std::array<std::array<float, 2 * kCachedRings + 1>, 3> cached_slab_gap_sq;  // filled below before any read
-  std::array<float*, 3> slab{};
+  // Axis a's gaps are slab[a * stride + o + ring]; only rings beyond the cached ones need the heap.
+  const int stride = 2 * ring + 1;
+  std::array<float, 3 * (2 * kCachedRings + 1)> cached_slab;  // filled below before any read
+  std::vector<float> large_slab(ring > kCachedRings ? static_cast<std::size_t>(3 * stride) : 0);
+  float* slab = ring > kCachedRings ? large_slab.data() : cached_slab.data();
+  const std::array<std::int32_t, 3> c{center.x, center.y, center.z};
   for (int a = 0; a < 3; ++a) {
-    const auto axis = static_cast<std::size_t>(a);
-    if (ring > kCachedRings) slab_gap_sq[axis].resize(static_cast<std::size_t>(2 * ring + 1));
-    slab[axis] = ring > kCachedRings ? slab_gap_sq[axis].data() : cached_slab_gap_sq[axis].data();
-    const std::int32_t c = a == 0 ? center.x : a == 1 ? center.y : center.z;
-    for (int o = -ring; o <= ring; ++o) slab[axis][o + ring] = slabGapSq(c + o, voxel_size, q[a]);
+    for (int o = -ring; o <= ring; ++o) slab[a * stride + o + ring] = slabGapSq(c[a] + o, voxel_size, q[a]);
   }
   const float cell_sq = voxel_size * voxel_size * (1.0F - 1e-3F);  // margin as in slabGapSq
   for (const BlockOffset& b : offsets) {
     if (static_cast<float>(b.lower_bound_cells) * cell_sq > *bound_sq) break;  // all later ones are farther
     const Offset& o = b.offset;
-    const float gap = slab[0][o[0] + ring] + slab[1][o[1] + ring] + slab[2][o[2] + ring];
+    const float gap = slab[o[0] + ring] + slab[stride + o[1] + ring] + slab[2 * stride + o[2] + ring];
     if (gap > *bound_sq) continue;
     if (const auto* voxel = table.find({center.x + o[0], center.y + o[1], center.z + o[2]})) visit(*voxel, gap);
   }

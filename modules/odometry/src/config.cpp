@@ -101,8 +101,11 @@ const KeyTable<OdometrySettings>& odometryTable() {
 
 void checkUnknownSection(const IniDocument& doc, const IniSection& section) {
   // The sections this parser reads itself, besides the owned ones; [stage.*] belong to the weight pipeline.
-  std::vector<std::string> known = {"dataset", "pipeline"};
-  known.insert(known.end(), ownedSections().begin(), ownedSections().end());
+  static const std::vector<std::string> known = [] {
+    std::vector<std::string> names = {"dataset", "pipeline"};
+    names.insert(names.end(), ownedSections().begin(), ownedSections().end());
+    return names;
+  }();
   if (section.name.empty() || section.name.rfind("stage.", 0) == 0) return;
   if (std::find(known.begin(), known.end(), section.name) != known.end()) return;
   const std::string guess = closestMatch(section.name, known);

@@ -33,6 +33,10 @@ const KeyTable<OdometrySettings>& odometryTable() {
     t.number("auto_min_points", &O::auto_min_points, 6, 1e6,
              "auto sizes: voxels shrink further until the registration subset keeps at least this many points");
     t.flag("deskew", &O::deskew, "motion-compensate scans that have per-point times (constant velocity)");
+    t.flag("azimuth_times", &O::azimuth_times,
+           "scans without per-point times: stamp each return by its azimuth as a spinning LiDAR fires (one "
+           "revolution per min(frame spacing, scan_period)) so that deskew applies; for motion-distorted files "
+           "such as RELLIS-3D's .bin scans, not for already de-skewed ones");
     t.number("scan_period", &O::scan_period, 0.001, 10.0, "sweep duration (s) when the sequence has no times.txt");
     t.number("deskew_reference", &O::deskew_reference, 0.0, 1.0,
              "fraction of the sweep at which a frame's pose is defined (0 = first return, 0.5 = mid-sweep)");

@@ -7,6 +7,8 @@
 #include <exception>
 #include <numbers>
 
+#include "swicp/odometry/azimuth_times.hpp"
+
 namespace swicp::odometry {
 
 namespace {
@@ -69,6 +71,21 @@ void OdometryPipeline::setWeightFunction(SemanticICP<ScanPoint>::WeightFunction 
   icp_.setWeightFunction(std::move(function));
 }
 
+namespace {
+
+/// Half-way between the first and the last return's time.
+double midSweep(const Cloud& scan) {
+  float first = scan.front().time;
+  float last = first;
+  for (const auto& p : scan) {
+    first = std::min(first, p.time);
+    last = std::max(last, p.time);
+  }
+  return 0.5 * (double(first) + double(last));
+}
+
+}  // namespace
+
 void OdometryPipeline::setFramePeriod(double seconds) {
   if (std::isfinite(seconds) && seconds > 0.0) frame_period_ = seconds;
 }
@@ -79,11 +96,17 @@ OdometryPipeline::Subsets OdometryPipeline::preprocess(const Cloud& scan,
   const ScanScale scale = scale_ ? *scale_ : chooseScanScale(scan, o);
   Subsets subsets;
   // Without times in the scan there are none in its crop either: skip the full-size cropped copy.
-  if (o.deskew && started_ && hasPointTimes(scan)) {
+  const bool timed = hasPointTimes(scan);
+  // Also on the first frame (no motion yet: a no-op deskew) so that its map points carry times.
+  if (o.deskew && (timed || o.azimuth_times)) {
     Cloud cropped = cropRange(scan, o.min_range, o.max_range);
     correctVerticalAngle(cropped, verticalCorrection());  // an intrinsic: before the motion moves points
-    if (hasPointTimes(cropped)) {
-      cropped = deskew(cropped, predicted_motion, frame_period_, o.deskew_reference * frame_period_);
+    // One revolution per sweep: never longer than the time between frames.
+    if (!timed) assignAzimuthTimes(cropped, std::min(frame_period_, o.scan_period));
+    // Until a velocity is known the scan stays as recorded (its times kept for redeskewStartupFrames).
+    if (deskewing_ && hasPointTimes(cropped)) {
+      subsets.time = midSweep(cropped);
+      cropped = deskew(cropped, predicted_motion, frame_period_, subsets.time);
     }
     subsets.map_points = voxelDownsample(cropped, scale.map_voxel);
   } else {
@@ -151,11 +174,14 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   result.recovered = !result.fallback && outcome.hypothesis != "prediction";
   if (!result.fallback) {
     // The model error is measured against the guess ICP started from (the startup search's offset).
+    const bool velocity_was_known = velocity_known_;
     if (registered) accept(outcome.pose, outcome.start);
     pose_ = outcome.pose;
     last_registered_ = pose_;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
+    if (!deskewing_) rememberUndeskewed(subsets.map_points, frame);
+    if (velocity_known_ && !velocity_was_known) redeskewStartupFrames();
     if (elevation_) elevation_->observe(subsets.map_points, subsets.source, pose_);
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
@@ -167,17 +193,20 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
       last_registered_ = pose_;
       result.map_reset = true;
       updateMap(subsets.map_points, pose_, frame);
+      if (!deskewing_) rememberUndeskewed(subsets.map_points, frame);
     } else if (insertsOnFallback(outcome.reason)) {
       updateMap(subsets.map_points, pose_, frame);
     }
   }
   if (!isValidPose(pose_)) pose_ = previous;  // unreachable by construction; the last line of defence
+  if (deskewing_ && subsets.time > 0.0) pose_time_ = subsets.time;
   if (started_) clock_ += frame_period_;
   if (pseudo_classes_ && !result.fallback) {
     free_space_.remember(scan, pose_, config_.odometry.min_range, config_.odometry.max_range, clock_);
   }
   started_ = true;
-  result.pose = pose_;
+  reported_pose_ = poseAtReference();
+  result.pose = reported_pose_;
   if (weights_) result.weight_state = weights_->stateReport();
   if (elevation_) result.elevation = elevation_->estimate();
   result.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -329,8 +358,38 @@ void OdometryPipeline::updateMap(const Cloud& map_points, const Eigen::Isometry3
   map_->removeFarFrom(pose.translation());
 }
 
+void OdometryPipeline::rememberUndeskewed(const Cloud& map_points, std::size_t frame) {
+  if (!config_.odometry.deskew || !hasPointTimes(map_points)) return;
+  undeskewed_.push_back({map_points, pose_, frame, midSweep(map_points)});
+}
+
+void OdometryPipeline::redeskewStartupFrames() {
+  if (undeskewed_.empty()) return;
+  deskewing_ = true;
+  // Registered without deskew, these poses hold at the sweep start; from now on poses hold at the time
+  // the de-skewed points are expressed in.
+  const Eigen::Isometry3d motion = velocity_.predictedMotion(frame_period_);
+  map_->clear();
+  for (const auto& inserted : undeskewed_) {
+    const Eigen::Isometry3d at_time = inserted.pose * scaledMotion(motion, inserted.time / frame_period_);
+    updateMap(deskew(inserted.map_points, motion, frame_period_, inserted.time), at_time, inserted.frame);
+  }
+  pose_time_ = undeskewed_.back().time;
+  pose_ = pose_ * scaledMotion(motion, pose_time_ / frame_period_);
+  last_registered_ = pose_;
+  undeskewed_.clear();
+}
+
+Eigen::Isometry3d OdometryPipeline::poseAtReference() const {
+  // Scans without times are never de-skewed: their pose is the sweep's, whatever the reference.
+  if (pose_time_ == 0.0) return pose_;
+  const double reference = config_.odometry.deskew_reference * frame_period_;
+  return pose_ * scaledMotion(velocity_.predictedMotion(frame_period_), (reference - pose_time_) / frame_period_);
+}
+
 void OdometryPipeline::resetMap() {
   map_->clear();
+  undeskewed_.clear();
   free_space_.clear();                           // its poses are as doubtful as the map's
   if (elevation_) elevation_->forgetKeyframe();  // likewise the kept calibration scan's
   threshold_.reset();

@@ -30,6 +30,7 @@ struct OdometrySettings {
   double auto_reference_range = 20.0;      // m; scans whose 90th-percentile range is below this get finer auto voxels
   int auto_min_points = 1200;              // auto voxels shrink until the registration subset has this many points
   bool deskew = true;                      // motion-compensate when the scan has per-point times
+  bool azimuth_times = false;              // scans without times: derive them from the azimuth (spinning LiDAR)
   double scan_period = 0.1;                // s; sweep duration, used when the sequence has no times
   double deskew_reference = 0.0;           // fraction of the sweep at which the frame's pose is defined
   double vertical_angle_correction = 0.0;  // deg; raises every return's elevation (KITTI HDL-64E: 0.205)

@@ -56,7 +56,8 @@ class OdometryPipeline {
   /// Registers one scan (sensor frame) and returns what happened; never throws for bad geometry.
   FrameResult process(const Cloud& scan, std::size_t frame);
 
-  [[nodiscard]] const Eigen::Isometry3d& pose() const { return pose_; }
+  /// The last frame's pose at odometry.deskew_reference (what FrameResult::pose reports).
+  [[nodiscard]] const Eigen::Isometry3d& pose() const { return reported_pose_; }
   [[nodiscard]] const map::VoxelMap& localMap() const { return *map_; }
   [[nodiscard]] double threshold() const { return threshold_.value(); }
   /// The sizes in use (resolved `auto` values); unset until the first usable scan.
@@ -66,6 +67,7 @@ class OdometryPipeline {
   struct Subsets {
     Cloud map_points;
     Cloud source;
+    double time = 0.0;  // s after the sweep start at which the points are expressed (0: not de-skewed)
   };
   struct Registration {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -134,6 +136,15 @@ class OdometryPipeline {
   void accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction);
   void updateMap(const Cloud& map_points, const Eigen::Isometry3d& pose, std::size_t frame);
   void resetMap();
+  /// Timed scans inserted before any velocity was known went into the map distorted; once it is known
+  /// the map is rebuilt from them de-skewed (otherwise every later, de-skewed scan is registered against
+  /// a distorted map, and the velocity error feeds back into the next deskew).
+  void rememberUndeskewed(const Cloud& map_points, std::size_t frame);
+  void redeskewStartupFrames();
+  /// pose_ is the pose at the time its scan's points are expressed in (the middle of a de-skewed sweep:
+  /// de-skewing to the sweep's start biases the registration by half the velocity error, which the
+  /// next deskew feeds back as an oscillation that grows); this is the pose at deskew_reference.
+  [[nodiscard]] Eigen::Isometry3d poseAtReference() const;
 
   OdometryConfig config_;
   std::optional<WeightPipeline> weights_;
@@ -147,12 +158,22 @@ class OdometryPipeline {
   AdaptiveThreshold threshold_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_registered_ = Eigen::Isometry3d::Identity();  // last pose the map agreed with
+  Eigen::Isometry3d reported_pose_ = Eigen::Isometry3d::Identity();    // pose_ at deskew_reference
+  double pose_time_ = 0.0;  // s after its sweep's start at which pose_ holds (0 until a deskew)
+  bool deskewing_ = false;  // timed scans are de-skewed: set once a velocity was known (never unset)
   double frame_period_;
   int consecutive_failures_ = 0;
-  bool velocity_known_ = false;        // false until a registration was accepted (and after a map reset)
-  double inlier_ratio_average_ = 0.0;  // exponential average over accepted frames (0: none yet)
-  double rms_average_ = 0.0;           // likewise for the rms point-to-plane residual
-  std::optional<ScanScale> scale_;     // resolved sizes, from the first usable scan
+  bool velocity_known_ = false;  // false until a registration was accepted (and after a map reset)
+  struct InsertedFrame {
+    Cloud map_points;  // sensor frame, with per-point times, not de-skewed
+    Eigen::Isometry3d pose;
+    std::size_t frame;
+    double time;  // s after the sweep start to de-skew to
+  };
+  std::vector<InsertedFrame> undeskewed_;  // see rememberUndeskewed()
+  double inlier_ratio_average_ = 0.0;      // exponential average over accepted frames (0: none yet)
+  double rms_average_ = 0.0;               // likewise for the rms point-to-plane residual
+  std::optional<ScanScale> scale_;         // resolved sizes, from the first usable scan
   bool started_ = false;
 };
 

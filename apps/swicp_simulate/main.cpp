@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   long render_frame = 0;
   std::string class_stats;
   std::string platform = "car";
+  bool no_point_times = false;
   desc.add_options()("help,h", "this help")                                                            //
       ("scenario", po::value(&opt.scenario)->required(), "urban | urban-dynamic | highway | offroad")  //
       ("frames", po::value(&frames)->required(), "number of scans (at --rate)")                        //
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
       ("labels", po::value(&labels)->default_value("predicted"), "gt | predicted")                                   //
       ("confusion", po::value(&confusion), "confusion-model config (default configs/sim/confusion_<ontology>.ini)")  //
       ("skew", po::bool_switch(&opt.skew), "motion skew during the sweep; writes point_times/")                      //
+      ("no-point-times", po::bool_switch(&no_point_times),
+       "with --skew: write no point_times/, like RELLIS-3D's and KITTI's scan files (distorted, not deskewable)")  //
       ("ideal-sensor", po::bool_switch(&opt.ideal_sensor),
        "perfectly calibrated sensor without mixed pixels (default: the model's calibration error)")     //
       ("trajectory", po::value(&trajectory), "follow these KITTI camera-frame poses (first --frames)")  //
@@ -95,6 +98,8 @@ int main(int argc, char** argv) {
     if (labels != "gt" && labels != "predicted")
       throw swicp::Error("--labels: must be 'gt' or 'predicted' (got '" + labels + "')");
     if (render_frame < 0) throw swicp::Error("--render-frame: must not be negative");
+    if (no_point_times && !opt.skew) throw swicp::Error("--no-point-times: only meaningful with --skew");
+    opt.point_times = !no_point_times;
     opt.platform = swicp::sim::parsePlatform(platform);
     if (!(opt.rate > 0.0 && opt.rate <= 100.0))
       throw swicp::Error("--rate: must be in (0, 100] Hz (got " + std::to_string(opt.rate) + ")");

@@ -36,7 +36,7 @@ void bindSim(py::module_& m) {
   m.def(
       "_simulate",
       [](const std::filesystem::path& out, const std::string& scenario, long frames, std::uint64_t seed,
-         const std::string& sensor, const std::string& labels, bool skew, bool ideal_sensor,
+         const std::string& sensor, const std::string& labels, bool skew, bool point_times, bool ideal_sensor,
          const std::filesystem::path& trajectory, const std::filesystem::path& confusion) {
         // The same argument checks and messages as swicp_simulate.
         if (frames <= 0) throw swicp::Error("--frames: must be at least 1 (got " + std::to_string(frames) + ")");
@@ -49,14 +49,16 @@ void bindSim(py::module_& m) {
         options.seed = seed;
         options.sensor = sensor;
         options.predicted_labels = labels == "predicted";
+        if (!point_times && !skew) throw swicp::Error("--no-point-times: only meaningful with --skew");
         options.skew = skew;
+        options.point_times = point_times;
         options.ideal_sensor = ideal_sensor;
         options.trajectory = trajectory;
         options.confusion = confusion;
         return simulate(out, options);
       },
       py::arg("out"), py::arg("scenario"), py::arg("frames"), py::arg("seed"), py::arg("sensor"), py::arg("labels"),
-      py::arg("skew"), py::arg("ideal_sensor"), py::arg("trajectory"), py::arg("confusion"));
+      py::arg("skew"), py::arg("point_times"), py::arg("ideal_sensor"), py::arg("trajectory"), py::arg("confusion"));
 }
 
 }  // namespace swicp::python

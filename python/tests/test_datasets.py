@@ -80,6 +80,16 @@ def test_simulate_writes_the_same_bytes_as_swicp_simulate(tmp_path):
     assert frame.times is not None and frame.times.dtype == np.float32 and frame.times.max() > 0
 
 
+def test_simulate_without_point_times_writes_distorted_scans_only(tmp_path):
+    with_times = swicp.simulate(tmp_path / "t", "highway", frames=2, seed=5, sensor="vlp32", skew=True)
+    without = swicp.simulate(tmp_path / "n", "highway", frames=2, seed=5, sensor="vlp32", skew=True,
+                             point_times=False)
+    assert without[1].times is None and not (tmp_path / "n" / "point_times").exists()
+    np.testing.assert_array_equal(without[1].points, with_times[1].points)
+    with pytest.raises(swicp.Error, match="only meaningful with --skew"):
+        swicp.simulate(tmp_path / "x", "highway", frames=1, sensor="vlp32", point_times=False)
+
+
 def test_simulate_checks_arguments_as_the_cli(tmp_path):
     with pytest.raises(swicp.Error, match=r"^--frames: must be at least 1 \(got 0\)$"):
         swicp.simulate(tmp_path / "x", frames=0)

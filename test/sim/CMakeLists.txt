@@ -1,4 +1,4 @@
-swicp_add_test(test_sim SOURCES test_scan.cpp test_sequence.cpp test_labels.cpp test_platforms.cpp LIBS swicp::sim swicp::io)
+swicp_add_test(test_sim SOURCES test_scan.cpp test_sequence.cpp test_labels.cpp test_platforms.cpp test_sensor.cpp LIBS swicp::sim swicp::io)
 
 # Bad command lines: non-zero exit and one clear line on stderr (checked by expect_failure.cmake).
 set(sim_app $<TARGET_FILE:swicp_simulate>)
@@ -22,3 +22,4 @@ swicp_sim_expect_failure(zero_rate "--rate: must be in (0, 100]" --scenario urba
 swicp_sim_expect_failure(high_rate "--rate: must be in (0, 100]" --scenario urban --frames 1 --rate 250 --out ${sim_tmp}/j)
 swicp_sim_expect_failure(text_rate "--rate" --scenario urban --frames 1 --rate fast --out ${sim_tmp}/k)
 swicp_sim_expect_failure(walker_trajectory "only --platform car" --scenario urban --frames 1 --platform handheld --trajectory ${sim_tmp}/no_such_poses.txt --out ${sim_tmp}/l)
+swicp_sim_expect_failure(times_without_skew "--no-point-times: only meaningful with --skew" --scenario urban --frames 1 --no-point-times --out ${sim_tmp}/m)

@@ -79,10 +79,13 @@ def test_cache_key_differs_for_every_simulator_argument():
     base = specs.with_seed(specs.parse_spec("sim:urban:frames=10"), 1)
     keys = {specs.cache_key(base)}
     for variant in ("sim:urban:frames=11", "sim:urban:frames=10:sensor=vlp32", "sim:urban:frames=10:labels=gt",
-                    "sim:urban:frames=10:ideal-sensor=1", "sim:highway:frames=10"):
+                    "sim:urban:frames=10:ideal-sensor=1", "sim:highway:frames=10", "sim:urban:frames=10:skew=1",
+                    "sim:urban:frames=10:skew=1:no-point-times=1"):
         keys.add(specs.cache_key(specs.with_seed(specs.parse_spec(variant), 1)))
     keys.add(specs.cache_key(specs.with_seed(specs.parse_spec("sim:urban:frames=10"), 2)))
-    assert len(keys) == 7
+    assert len(keys) == 9
+    distorted = specs.with_seed(specs.parse_spec("sim:offroad:frames=10:skew=1:no-point-times=1"), 4)
+    assert specs.simulate_arguments(distorted, "out")[-2:] == ["--skew", "--no-point-times"]
 
 
 def _differences(rng, n, shift, ties=False, zeros=0):

@@ -6,7 +6,8 @@ Grammar (docs/sweep.md):
         frames=N        number of scans (10 Hz)
         trajectory=F    drive along these KITTI camera-frame poses
         length=M        with trajectory=: as many frames as reach M metres of path (capped at the file)
-        sensor=S, labels=gt|predicted, platform=P, rate=HZ, ideal-sensor=1, skew=1   passed to swicp_simulate
+        sensor=S, labels=gt|predicted, platform=P, rate=HZ, ideal-sensor=1, skew=1,
+        no-point-times=1   passed to swicp_simulate
         name=LABEL      column label (default SCENARIO, or SCENARIO-<trajectory stem>)
     PATH                a sequence folder on disk (KITTI/SemanticKITTI, RELLIS-3D, PCD); run once, no seed
 """
@@ -19,9 +20,9 @@ from .errors import SweepError
 
 SCENARIOS = ("urban", "urban-dynamic", "highway", "offroad")
 PASSED_KEYS = ("sensor", "labels", "platform", "rate")  # handed to swicp_simulate as --KEY VALUE
-SIM_KEYS = ("seed", "frames", "trajectory", "length", "ideal-sensor", "skew", "name") + PASSED_KEYS
+FLAG_KEYS = ("ideal-sensor", "skew", "no-point-times")  # handed to swicp_simulate as --KEY when =1
+SIM_KEYS = ("seed", "frames", "trajectory", "length", "name") + FLAG_KEYS + PASSED_KEYS
 INT_KEYS = ("seed", "frames")
-FLAG_KEYS = ("ideal-sensor", "skew")
 
 
 def parse_spec(text):

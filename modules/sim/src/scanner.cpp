@@ -98,8 +98,17 @@ float intensityOf(const SensorModel& m, const SurfaceHit& hit, const Eigen::Vect
   return m.intensity_scale * std::clamp(hit.reflectivity * lambert * falloff * speckle, 0.0F, 1.0F);
 }
 
+float incidenceCosine(const SurfaceHit& hit, const Eigen::Vector3f& dir) { return std::fabs(hit.normal.dot(dir)); }
+
+float rangeSigma(const SensorModel& m, const SurfaceHit& hit, const Eigen::Vector3f& dir) {
+  if (m.range_at_10pct > 0.0F) return rangeSigmaAtSnr(echoSnr(m, hit.reflectivity, incidenceCosine(hit, dir), hit.t));
+  return m.range_sigma + m.range_sigma_per_m * hit.t;
+}
+
 float dropoutProbability(const SensorModel& m, const SurfaceHit& hit, const Eigen::Vector3f& dir, float range) {
-  const float rel = range / m.max_range;
+  if (m.range_at_10pct > 0.0F && echoSnr(m, hit.reflectivity, incidenceCosine(hit, dir), range) < kEchoSnrThreshold)
+    return 1.0F;
+  const float rel = m.range_at_10pct > 0.0F ? 0.0F : range / m.max_range;
   float p = m.dropout + 0.35F * rel * rel * (1.0F - hit.reflectivity);
   if (hit.reflectivity < 0.05F) p += 0.6F;                // water and wet mud reflect specularly away from the sensor
   if (std::fabs(hit.normal.dot(dir)) < 0.06F) p += 0.4F;  // grazing incidence
@@ -148,8 +157,7 @@ SimulatedScan simulateScan(const Scene& scene, std::size_t frame, bool skew) {
       SurfaceHit hit;
       if (!scene.world.trace(origin, dir, m.max_range, t_frame + dt, dynamic, rng, scratch, hit)) continue;
       if (blockedByVehicle(m, local, hit.t)) continue;
-      float range =
-          hit.t + beam.range_offset + static_cast<float>(rng.normal(0.0, m.range_sigma + m.range_sigma_per_m * hit.t));
+      float range = hit.t + beam.range_offset + static_cast<float>(rng.normal(0.0, rangeSigma(m, hit, dir)));
       std::uint32_t label = static_cast<std::uint32_t>(hit.label) | (static_cast<std::uint32_t>(hit.instance) << 16U);
       if (rng.chance(m.outlier_rate)) {  // a spurious early return (dust, multipath, rain)
         range = static_cast<float>(rng.uniform(m.min_range, hit.t));

@@ -134,10 +134,11 @@ SimSummary simulateSequence(const SimOptions& options, const fs::path& out,
   makeDir(scan_dir);
   makeDir(label_dir);
   makeDir(out / "probs");
-  if (options.skew) makeDir(out / "point_times");
+  const bool write_times = options.skew && options.point_times;
+  if (write_times) makeDir(out / "point_times");
   for (const auto& dir : {scan_dir, label_dir, out / "probs", out / "point_times"})
     removeStaleFrames(dir, options.frames);
-  if (!options.skew) fs::remove_all(out / "point_times");
+  if (!write_times) fs::remove_all(out / "point_times");
   const Eigen::Isometry3d tr = defaultTr();
   io::writeCalib(out / "calib.txt", tr);
   SimSummary summary;
@@ -152,7 +153,7 @@ SimSummary simulateSequence(const SimOptions& options, const fs::path& out,
     io::writeKittiBin(scan_dir / (name + ".bin"), written.cloud);
     io::writeLabels(label_dir / (name + ".label"), io::labelsOf(written.cloud));
     io::writeProbabilities(out / "probs" / (name + ".bin"), io::probabilitiesOf(written.cloud));
-    if (options.skew) io::writePointTimes(out / "point_times" / (name + ".bin"), io::timesOf(written.cloud));
+    if (write_times) io::writePointTimes(out / "point_times" / (name + ".bin"), io::timesOf(written.cloud));
     for (std::size_t i = 0; i < gt.cloud.size(); ++i) {
       if (gt.returned[i] == 0) continue;
       ++summary.gt_counts[semanticId(gt.cloud[i].label)];

@@ -33,6 +33,11 @@ struct SensorModel {
   // Beam footprint at depth edges: when neighbouring rays hit surfaces less than a pulse length apart
   // the echoes merge and the return lies in between ("mixed pixels"); annotators leave those unlabelled.
   float mixed_pixel_rate = 0.0F;  // probability that such an edge ray returns a blended range
+  // Echo strength (0 = off: range_sigma* and the range-dependent dropout above apply instead). By the lidar
+  // equation the echo's signal-to-noise ratio falls as reflectivity * cos(incidence) / range^2; a return
+  // is detected while it stays above the lowest SNR the datasheet quotes, which it reaches at
+  // `range_at_10pct` on a 10 % Lambertian target, and its range noise follows the datasheet's SNR table.
+  float range_at_10pct = 0.0F;  // m
   // The carrying vehicle's roof and body below the sensor (sensor frame): rays through it are lost. KITTI's
   // lowest beam still reaches the ground ~4 m ahead, less behind where the roof is longer.
   Eigen::Vector3f blind_min{-1.6F, -0.85F, -2.0F};
@@ -40,6 +45,15 @@ struct SensorModel {
 
   [[nodiscard]] std::size_t rays() const { return elevations_deg.size() * static_cast<std::size_t>(columns); }
 };
+
+/// Ouster OS1 (gen 1) datasheet: range repeatability 1.5 cm at SNR > 250, 3 cm at SNR 100, 10 cm at
+/// SNR 12, the lowest SNR it quotes, taken as the detection threshold of SensorModel::range_at_10pct.
+inline constexpr float kEchoSnrThreshold = 12.0F;
+/// The echo's SNR off a surface of this reflectivity seen at this incidence cosine and range (by the
+/// lidar equation, kEchoSnrThreshold at m.range_at_10pct on a 10 % target at normal incidence).
+float echoSnr(const SensorModel& m, float reflectivity, float cos_incidence, float range);
+/// 1-sigma range noise at this SNR: log-log interpolation of the datasheet's table, clamped at its ends.
+float rangeSigmaAtSnr(float snr);
 
 /// "hdl64", "os1-64" or "vlp32"; throws swicp::Error naming the known models otherwise.
 SensorModel sensorModel(std::string_view name);

@@ -29,6 +29,9 @@ struct SimOptions {
   std::string sensor;  // empty: defaultSensor(scenario)
   bool predicted_labels = true;
   bool skew = false;
+  /// With skew: write point_times/. Off imitates RELLIS-3D's and KITTI's released scan files, which are
+  /// motion-distorted but carry no per-point times, so the odometry cannot deskew them.
+  bool point_times = true;
   bool ideal_sensor = false;         // no calibration error, no mixed pixels (sensor::makeIdeal)
   std::filesystem::path trajectory;  // KITTI camera-frame poses to follow (empty: plan a drive)
   std::filesystem::path confusion;   // empty: configs/sim/confusion_<ontology>.ini

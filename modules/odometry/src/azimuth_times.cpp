@@ -23,10 +23,9 @@ double elevationOf(const ScanPoint& p) { return std::atan2(double(p.z), std::hyp
 /// +1 or -1: the way the azimuth turns along the file's point order. The wrapped steps between
 /// consecutive returns telescope to the sweep's winding (-2 pi per revolution when clockwise), whatever
 /// the beams' azimuth offsets within a column or the jumps between rings.
-double turningSense(const Cloud& scan) {
+double turningSense(const std::vector<double>& azimuth) {
   double turned = 0.0;
-  for (std::size_t i = 1; i < scan.size(); ++i)
-    turned += std::remainder(azimuthOf(scan[i]) - azimuthOf(scan[i - 1]), kTwoPi);
+  for (std::size_t i = 1; i < azimuth.size(); ++i) turned += std::remainder(azimuth[i] - azimuth[i - 1], kTwoPi);
   return turned < 0.0 ? -1.0 : 1.0;
 }
 
@@ -55,21 +54,20 @@ Layout layoutOf(const Cloud& scan) {
 
 /// The azimuth at which the sweep starts: a column-major file's first return; in a ring-major file the
 /// azimuth where most rings begin (its first ring may be sky at the start).
-double sweepStart(const Cloud& scan, const Layout& layout) {
-  if (!layout.ring_major) return azimuthOf(scan.front());
+double sweepStart(const std::vector<double>& azimuth, const Layout& layout) {
+  if (!layout.ring_major) return azimuth.front();
   constexpr int kBins = 360;
   std::vector<int> begins(kBins, 0);
-  std::vector<std::size_t> first_in_bin(kBins, scan.size());
-  for (std::size_t i = 0; i < scan.size(); ++i) {
+  std::vector<std::size_t> first_in_bin(kBins, azimuth.size());
+  for (std::size_t i = 0; i < azimuth.size(); ++i) {
     if (!layout.ring_begins[i]) continue;
-    const double azimuth = azimuthOf(scan[i]);
     const auto b = static_cast<std::size_t>(
-        std::clamp(static_cast<int>(std::floor((azimuth + std::numbers::pi) / kTwoPi * kBins)), 0, kBins - 1));
+        std::clamp(static_cast<int>(std::floor((azimuth[i] + std::numbers::pi) / kTwoPi * kBins)), 0, kBins - 1));
     ++begins[b];
-    if (first_in_bin[b] == scan.size()) first_in_bin[b] = i;
+    if (first_in_bin[b] == azimuth.size()) first_in_bin[b] = i;
   }
   const auto best = static_cast<std::size_t>(std::max_element(begins.begin(), begins.end()) - begins.begin());
-  return azimuthOf(scan[first_in_bin[best]]);
+  return azimuth[first_in_bin[best]];
 }
 
 bool nearSeam(double fraction) { return fraction < kSeam || fraction > 1.0 - kSeam; }
@@ -122,12 +120,15 @@ void resolveSeamByOrder(std::vector<double>& fraction) {
 
 void assignAzimuthTimes(Cloud& scan, double sweep) {
   if (scan.empty() || !(sweep > 0.0)) return;
+  // Each return's azimuth once: the sense, the start and the fractions all read it.
+  std::vector<double> azimuth(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) azimuth[i] = azimuthOf(scan[i]);
   const Layout layout = layoutOf(scan);
-  const double sense = turningSense(scan);
-  const double start = sweepStart(scan, layout);
+  const double sense = turningSense(azimuth);
+  const double start = sweepStart(azimuth, layout);
   std::vector<double> fraction(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    double turned = std::fmod(sense * (azimuthOf(scan[i]) - start), kTwoPi);
+    double turned = std::fmod(sense * (azimuth[i] - start), kTwoPi);
     if (turned < 0.0) turned += kTwoPi;
     fraction[i] = turned / kTwoPi;
   }

@@ -2,6 +2,8 @@
 // poses in the KITTI camera convention, and --trajectory replaying real KITTI motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
@@ -120,6 +122,61 @@ TEST(SimSequence, TrajectoryReplaysKittiGroundTruth) {
   for (const auto& p : scan)
     if (semanticId(p.label) == 40 && std::hypot(p.x, p.y) < 10.0F && std::fabs(p.z + 1.8F) < 0.3F) ++road;
   EXPECT_GT(road, 500U);  // a VLP-32 has only 6 beams below -8 degrees
+}
+
+// Frames of a recorded drive that reach `metres` of path (swicp_sweep's length=), capped at the file.
+std::size_t framesForLength(const io::Trajectory& poses, double metres) {
+  double path = 0.0;
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    path += (poses[k].translation() - poses[k - 1].translation()).norm();
+    if (path > metres) return k + 1;
+  }
+  return poses.size();
+}
+
+// The world built around a replayed drive keeps the sensor at one height above the ground at every
+// frame of the 800 m that docs/results.md drives on each of the eleven KITTI trajectories. Two things
+// broke that: flat side streets laid at one junction's height crossed the drive again elsewhere (on
+// 10, 9 m higher up its climb: the ego drove under that ground from frame 819 and frame 821's scan
+// came out empty), and the world held the drive's later passes over the same streets, whose recorded
+// heights disagree (up to 8 m above the ground on 08 and 09, 1.3-2.9 m on 00). The world is now built
+// from the simulated frames only.
+TEST(SimSequence, KittiTrajectoriesKeepTheSensorAtOneHeightAboveTheGround) {
+  SWICP_REQUIRE_PATH(swicp::test::kSharedData / "kitti_gt_poses" / "10.txt");
+  // Every trajectory's first 800 m, and all of 10 (which never returns to a place).
+  std::vector<std::pair<int, double>> drives;
+  for (int n = 0; n <= 10; ++n) drives.emplace_back(n, 800.0);
+  drives.emplace_back(10, 1e9);
+  for (const auto& [n, metres] : drives) {
+    char name[8];
+    std::snprintf(name, sizeof name, "%02d.txt", n);
+    const fs::path poses = swicp::test::kSharedData / "kitti_gt_poses" / name;
+    SimOptions o = smallOptions("urban", "vlp32", framesForLength(io::readKittiPoses(poses), metres), 101);
+    o.trajectory = poses;
+    const Simulator sim(o);
+    std::vector<double> heights;
+    std::vector<std::size_t> frames;
+    for (std::size_t k = 5; k < sim.frames(); k += 5) {
+      const Eigen::Vector3d p = sim.lidarPose(k).translation();
+      const Eigen::Vector3d step = p - sim.lidarPose(k - 5).translation();
+      // KITTI 08's poses climb 4.6 m over 1.4 m of road at frames 25-50, steeper than any road: no
+      // static ground follows that, so such stretches are not held to the rule.
+      if (std::abs(step.z()) > 0.3 * step.head<2>().norm()) continue;
+      heights.push_back(p.z() - sim.scene().ground->surfaceHeight(p.x(), p.y()));
+      frames.push_back(k);
+    }
+    std::vector<double> sorted = heights;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double usual = sorted[sorted.size() / 2];  // the mount height plus the road surface's offset
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < heights.size(); ++i) {
+      if (std::abs(heights[i] - usual) <= 0.3) continue;
+      if (off++ == 0)
+        ADD_FAILURE() << name << " frame " << frames[i] << ": sensor " << heights[i] << " m above the ground, not "
+                      << usual;
+    }
+    EXPECT_EQ(off, 0U) << name << ": frames whose ground is not the drive's";
+  }
 }
 
 }  // namespace

@@ -28,6 +28,30 @@ Road sideStreet(const Eigen::Vector2d& centre, double z, double heading, double 
   return r;
 }
 
+// A side street of a recorded drive is flat at its junction's height. Where it reaches the drive again
+// elsewhere at another height, the ground there takes the street's height and the ego drives under
+// it (KITTI 10: from frame 819 the climbing road passes a street laid 300 m earlier, and frame 821's
+// scan came out empty). Steps up to this height are kept (a kerb-like seam at a level crossing).
+constexpr double kMaxCrossingStep = 0.3;  // m
+
+bool meetsTheDriveAtAnotherHeight(const Road& street, double junction_s, const Road& drive) {
+  const Eigen::Vector2d a = street.path.points().front();
+  const Eigen::Vector2d ab = street.path.points().back() - a;
+  const double z = street.path.at(0.0).z;
+  // Where the drive runs onto the street's carriageway or comes within 3 m of it (the ground the
+  // sensor stands on and sees right around it) ...
+  const double reach = street.curbOffset() + 3.0;
+  // ... other than where it crosses the street at the junction.
+  const double junction = street.outerEdge() + drive.outerEdge() + 5.0;
+  for (double s = 0.0; s <= drive.path.length(); s += 1.0) {
+    if (std::abs(s - junction_s) < junction) continue;
+    const PathSample p = drive.path.at(s);
+    const double f = std::clamp((p.position - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    if ((a + f * ab - p.position).norm() < reach && std::abs(p.z - z) > kMaxCrossingStep) return true;
+  }
+  return false;
+}
+
 // The bits of a building facing the street: pilasters, balconies and shop fronts that break the plane.
 void facadeRelief(Builder& b, const Eigen::Vector2d& front_mid, const Eigen::Vector2d& along,
                   const Eigen::Vector2d& out, double half_len, double z, double height, double yaw) {
@@ -213,6 +237,7 @@ void urbanRoads(Builder& b) {
     Eigen::Vector2d centre;
     double heading;  // of the crossing street
     double z;
+    double s;  // arc length of the junction along the main road
   };
   std::vector<Junction> junctions;
   if (!b.recorded) {
@@ -259,7 +284,7 @@ void urbanRoads(Builder& b) {
     main.parking = 2.0;
     for (double js : junction_s) {
       const PathSample ps = main.path.at(js);
-      junctions.push_back({ps.position, ps.heading + 0.5 * kPi, 0.0});
+      junctions.push_back({ps.position, ps.heading + 0.5 * kPi, 0.0, js});
       if (b.rng.chance(0.3)) b.stops.push_back(js - 14.0);
     }
     sc.roads.add(std::move(main));
@@ -267,10 +292,15 @@ void urbanRoads(Builder& b) {
     const Path2D& route = sc.roads.road(0).path;
     for (double s = 80.0; s < route.length() - 40.0; s += b.rng.uniform(90.0, 200.0)) {
       const PathSample ps = route.at(s);
-      junctions.push_back({ps.position, ps.heading + 0.5 * kPi, ps.z});
+      junctions.push_back({ps.position, ps.heading + 0.5 * kPi, ps.z, s});
     }
   }
-  for (const auto& j : junctions) sc.roads.add(sideStreet(j.centre, j.z, j.heading, b.rng.uniform(50.0, 80.0), b.rng));
+  for (const auto& j : junctions) {
+    // Drawn before the check, so the streets kept are the ones drawn without it.
+    Road street = sideStreet(j.centre, j.z, j.heading, b.rng.uniform(50.0, 80.0), b.rng);
+    if (b.recorded && meetsTheDriveAtAnotherHeight(street, j.s, sc.roads.road(0))) continue;
+    sc.roads.add(std::move(street));
+  }
 }
 
 void urbanObjects(Builder& b) {

@@ -120,6 +120,14 @@ void recordedRoad(const PoseList& poses, double mount, Scene& scene) {
   scene.ego_lateral = highway ? -6.625 : -1.75;
 }
 
+// The recorded poses of the simulated frames and the one after (the last sweep's end), or the last
+// pose again where the file ends there.
+PoseList simulatedPoses(const PoseList& recorded, std::size_t frames) {
+  PoseList poses(recorded.begin(), recorded.begin() + static_cast<std::ptrdiff_t>(frames));
+  poses.push_back(recorded.size() > frames ? recorded[frames] : poses.back());
+  return poses;
+}
+
 std::vector<std::pair<int, int>> visibleChunks(const Scene& scene, double radius) {
   std::vector<std::pair<int, int>> chunks;
   const int reach = static_cast<int>(std::ceil(radius / Terrain::kChunkSize));
@@ -204,7 +212,11 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   b.route_length = duration * (request.platform == Platform::car ? plan.v_max : 1.6) + 250.0;
   if (request.recorded) {
     if (request.recorded->size() < request.frames) throw Error("--trajectory: fewer poses than --frames");
-    recordedRoad(*request.recorded, sc.sensor.mount_height, sc);
+    // The world is built from the simulated frames only, not the whole file: where a drive returns to
+    // a place its recorded heights disagree (KITTI's ground truth by up to 6.5 m on sequence 08), one
+    // static ground cannot match both passes, and a drive's first 800 m would run over ground laid at
+    // the height of its later passes (up to 8 m below the sensor on 08 and 09).
+    recordedRoad(simulatedPoses(*request.recorded, request.frames), sc.sensor.mount_height, sc);
     b.route_length = sc.roads.road(0).path.length();
     if (request.scenario == "urban" || request.scenario == "urban-dynamic") detail::urbanRoads(b);  // side streets
   } else {
@@ -213,9 +225,7 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   sc.ground =
       std::make_unique<LayoutGround>(sc.roads, styleOf(request.scenario), request.seed, request.recorded.has_value());
   if (request.recorded) {
-    PoseList poses(request.recorded->begin(), request.recorded->begin() + static_cast<std::ptrdiff_t>(request.frames));
-    poses.push_back(request.recorded->size() > request.frames ? (*request.recorded)[request.frames] : poses.back());
-    sc.ego = EgoMotion::recorded(poses, sc.frame_period);
+    sc.ego = EgoMotion::recorded(simulatedPoses(*request.recorded, request.frames), sc.frame_period);
   } else if (request.platform != Platform::car) {
     detail::carriedEgo(b, duration);
   } else {

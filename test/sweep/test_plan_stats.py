@@ -7,7 +7,7 @@ import pytest
 import scipy.stats
 
 from conftest import read_jobs
-from swicp_sweep import run, specs, stats
+from swicp_sweep import run, simcache, specs, stats
 from swicp_sweep.errors import SweepError
 from swicp_sweep.plan import parse_seeds
 
@@ -73,6 +73,35 @@ def test_length_gives_the_frames_for_one_segment_along_a_kitti_trajectory():
     assert spec["label"] == "urban-05"
     capped = specs.parse_spec(f"sim:urban:trajectory={KITTI_05}:length=1e9")
     assert capped["frames"] == len(positions)
+
+
+FAKE_SIMULATOR = """#!/bin/sh
+# {comment}: writes an empty sequence folder at --out and counts its runs
+while [ $# -gt 0 ]; do [ "$1" = --out ] && out=$2; shift; done
+mkdir -p "$out" && echo run >> "$(dirname "$0")/runs"
+"""
+
+
+def test_a_cached_sequence_made_by_another_simulator_build_is_simulated_again(tmp_path):
+    bin_dir, cache = tmp_path / "bin", tmp_path / "cache"
+    bin_dir.mkdir()
+    simulator = bin_dir / "swicp_simulate"
+    runs = bin_dir / "runs"
+    sequence = specs.with_seed(specs.parse_spec("sim:urban:frames=3"), 1)
+    log_path = tmp_path / "log.txt"
+
+    def ensure():
+        with open(log_path, "a") as log:
+            return simcache.ensure_sequence(sequence, str(cache), str(bin_dir), log)
+
+    simulator.write_text(FAKE_SIMULATOR.format(comment="build A"))
+    simulator.chmod(0o755)
+    first = ensure()
+    assert ensure() == first and runs.read_text().count("run") == 1  # reused by the same build
+    simulator.write_text(FAKE_SIMULATOR.format(comment="build B"))
+    assert ensure() == first and runs.read_text().count("run") == 2
+    assert "made by another swicp_simulate build; simulating it again" in log_path.read_text()
+    assert ensure() == first and runs.read_text().count("run") == 2  # and then reused again
 
 
 def test_cache_key_differs_for_every_simulator_argument():

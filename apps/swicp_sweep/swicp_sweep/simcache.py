@@ -3,8 +3,13 @@
 Several workers may want the same sequence at once: an exclusive lock per cache entry makes one of
 them simulate while the others wait; the sequence is written to a temporary folder and renamed into
 place when complete, so a crashed simulation never leaves a folder that looks finished.
+
+A cached sequence records which swicp_simulate made it (the executable's sha1 in its completion marker):
+after the simulator is rebuilt with other code, the same spec can describe another world (the recorded
+drives' worlds changed so on 2026-12-17), so a sequence made by another build is simulated again.
 """
 import fcntl
+import hashlib
 import os
 import shutil
 import subprocess
@@ -21,16 +26,28 @@ def ensure_sequence(sequence, cache_dir, bin_dir, log):
         return sequence["path"]
     os.makedirs(cache_dir, exist_ok=True)
     final = os.path.join(cache_dir, specs.cache_key(sequence))
+    simulator = simulator_digest(bin_dir)
     with open(final + ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        if os.path.isfile(os.path.join(final, COMPLETE)):
-            log.write(f"swicp_sweep: reusing simulated sequence {final}\n")
-            return final
-        _simulate(sequence, final, bin_dir, log)
+        marker = os.path.join(final, COMPLETE)
+        if os.path.isfile(marker):
+            with open(marker) as f:
+                made_by = f.read().strip()
+            if made_by == simulator:
+                log.write(f"swicp_sweep: reusing simulated sequence {final}\n")
+                return final
+            log.write(f"swicp_sweep: {final} was made by another swicp_simulate build; simulating it again\n")
+        _simulate(sequence, final, bin_dir, simulator, log)
     return final
 
 
-def _simulate(sequence, final, bin_dir, log):
+def simulator_digest(bin_dir):
+    """sha1 of the swicp_simulate executable that makes the sequences."""
+    with open(tools.executable(bin_dir, "swicp_simulate"), "rb") as f:
+        return hashlib.sha1(f.read()).hexdigest()
+
+
+def _simulate(sequence, final, bin_dir, simulator, log):
     tmp = f"{final}.tmp.{os.getpid()}"
     shutil.rmtree(tmp, ignore_errors=True)
     command = [tools.executable(bin_dir, "swicp_simulate")] + specs.simulate_arguments(sequence, tmp)
@@ -40,6 +57,7 @@ def _simulate(sequence, final, bin_dir, log):
     if result.returncode != 0:
         shutil.rmtree(tmp, ignore_errors=True)
         raise SweepError(f"swicp_simulate exited with {result.returncode}", exit_code=1)
-    open(os.path.join(tmp, COMPLETE), "w").close()
+    with open(os.path.join(tmp, COMPLETE), "w") as f:
+        f.write(simulator + "\n")
     shutil.rmtree(final, ignore_errors=True)  # an incomplete leftover of an older crash
     os.rename(tmp, final)

@@ -136,11 +136,11 @@ std::size_t framesForLength(const io::Trajectory& poses, double metres) {
 
 // The world built around a replayed drive keeps the sensor at one height above the ground at every
 // frame of the 800 m that docs/results.md drives on each of the eleven KITTI trajectories. Two things
-// broke that: flat side streets laid at one junction's height crossed the drive again elsewhere (on
-// 10, 9 m higher up its climb: the ego drove under that ground from frame 819 and frame 821's scan
-// came out empty), and the world held the drive's later passes over the same streets, whose recorded
-// heights disagree (up to 8 m above the ground on 08 and 09, 1.3-2.9 m on 00). The world is now built
-// from the simulated frames only.
+// broke that. Flat side streets, laid at one junction's height, crossed the drive again elsewhere (06
+// frame 330: 0.78 m too low; on 10 one made frame 821's scan come out empty, through ground beside the
+// sensor, which this test does not sample). And the world held the drive's later passes over the same
+// streets, whose recorded heights disagree (up to 8 m above the ground on 08 and 09, 1.3-2.9 m on 00).
+// The world is now built from the simulated frames only.
 TEST(SimSequence, KittiTrajectoriesKeepTheSensorAtOneHeightAboveTheGround) {
   SWICP_REQUIRE_PATH(swicp::test::kSharedData / "kitti_gt_poses" / "10.txt");
   // Every trajectory's first 800 m, and all of 10 (which never returns to a place).

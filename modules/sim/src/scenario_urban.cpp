@@ -29,9 +29,10 @@ Road sideStreet(const Eigen::Vector2d& centre, double z, double heading, double 
 }
 
 // A side street of a recorded drive is flat at its junction's height. Where it reaches the drive again
-// elsewhere at another height, the ground there takes the street's height and the ego drives under
-// it (KITTI 10: from frame 819 the climbing road passes a street laid 300 m earlier, and frame 821's
-// scan came out empty). Steps up to this height are kept (a kerb-like seam at a level crossing).
+// elsewhere at another height, the ground there takes the street's height, under or beside the ego.
+// On KITTI 10, frames 819-820 saw road and parking within 3 m of the sensor and frame 821's scan came
+// out empty; with this check alone all 1201 frames simulate. On 06 the sensor stood 0.78 m too low at
+// frame 330. Steps up to this height are kept (a kerb-like seam at a level crossing).
 constexpr double kMaxCrossingStep = 0.3;  // m
 
 bool meetsTheDriveAtAnotherHeight(const Road& street, double junction_s, const Road& drive) {

@@ -186,6 +186,13 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
     throw Error("--platform: --trajectory replays a recorded drive; only --platform car can follow it");
   if (request.recorded && request.rate != 10.0)
     throw Error("--rate: --trajectory replays poses recorded at 10 Hz; use --rate 10");
+  if (request.recorded && request.recorded->size() < request.frames)
+    throw Error("--trajectory: fewer poses than --frames");
+  // A replayed drive's world and ego both come from the simulated frames only, not the whole file:
+  // where a drive returns to a place its recorded heights disagree (KITTI's ground truth by up to 6.5 m
+  // on sequence 08), one static ground cannot match both passes, and a drive's first 800 m would run
+  // over ground laid at the height of its later passes (up to 8 m below the sensor on 08 and 09).
+  const PoseList recorded = request.recorded ? simulatedPoses(*request.recorded, request.frames) : PoseList{};
   auto scene = std::make_unique<Scene>();
   Scene& sc = *scene;
   sc.scenario = request.scenario;
@@ -211,12 +218,7 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   // Planned for the fastest the carrier goes, so the route never runs out (walkers: 1.6 m/s).
   b.route_length = duration * (request.platform == Platform::car ? plan.v_max : 1.6) + 250.0;
   if (request.recorded) {
-    if (request.recorded->size() < request.frames) throw Error("--trajectory: fewer poses than --frames");
-    // The world is built from the simulated frames only, not the whole file: where a drive returns to
-    // a place its recorded heights disagree (KITTI's ground truth by up to 6.5 m on sequence 08), one
-    // static ground cannot match both passes, and a drive's first 800 m would run over ground laid at
-    // the height of its later passes (up to 8 m below the sensor on 08 and 09).
-    recordedRoad(simulatedPoses(*request.recorded, request.frames), sc.sensor.mount_height, sc);
+    recordedRoad(recorded, sc.sensor.mount_height, sc);
     b.route_length = sc.roads.road(0).path.length();
     if (request.scenario == "urban" || request.scenario == "urban-dynamic") detail::urbanRoads(b);  // side streets
   } else {
@@ -225,7 +227,7 @@ std::unique_ptr<Scene> buildScene(const SceneRequest& request) {
   sc.ground =
       std::make_unique<LayoutGround>(sc.roads, styleOf(request.scenario), request.seed, request.recorded.has_value());
   if (request.recorded) {
-    sc.ego = EgoMotion::recorded(simulatedPoses(*request.recorded, request.frames), sc.frame_period);
+    sc.ego = EgoMotion::recorded(recorded, sc.frame_period);
   } else if (request.platform != Platform::car) {
     detail::carriedEgo(b, duration);
   } else {

@@ -203,6 +203,9 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
 }
 
 /// The drive, 4 m further along from frame 8 on.
+// Fewer iterations than the 4 m jump below takes from the prediction (27), more than half of them.
+constexpr int kCappedIterations = 15;
+
 Eigen::Isometry3d jumpedDrivePose(std::size_t i) {
   Eigen::Isometry3d p = drivePose(i);
   if (i >= 8) p.translation().x() += 4.0;
@@ -223,6 +226,26 @@ TEST(OdometryPipeline, SuddenJumpThatTheScanSupportsIsFollowed) {
                                          << swicp::odometry::fallbackReasonName(run.frames[i].reason);
     EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
   }
+}
+
+// The same jump with an iteration cap too low to reach it in one run: the run that hits the cap goes on
+// from where it stopped (iterations counts both runs) and is accepted as ICP's own result, without the
+// hypothesis search that used to follow every capped run.
+TEST(OdometryPipeline, ARunThatHitsTheIterationCapContinuesFromWhereItStopped) {
+  OdometryConfig config = testConfig();
+  config.registration.max_iterations = kCappedIterations;
+  OdometryPipeline pipeline(config, std::nullopt);
+  const auto scene = swicp::test::street();
+  const auto truth = jumpedDrivePose;
+  const DriveResult run =
+      drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const FrameResult& jumped = run.frames[8];
+  EXPECT_FALSE(jumped.fallback) << swicp::odometry::fallbackReasonName(jumped.reason);
+  EXPECT_GT(jumped.iterations, kCappedIterations);
+  EXPECT_LE(jumped.iterations, 2 * kCappedIterations);
+  EXPECT_FALSE(jumped.recovered);
+  EXPECT_EQ(jumped.hypothesis, "prediction");
+  EXPECT_LT(translationError(jumped.pose, truth(8)), 0.05);
 }
 
 // The old car-like bound is still available on request, and then rejects the same jump.

@@ -87,7 +87,8 @@ const KeyTable<OdometrySettings>& odometryTable() {
              "well-supported registration is never rejected for its size");
     t.number("max_correction_rotation", &O::max_correction_rotation, 0.0, 180.0,
              "likewise for the rotation (degrees; 0 = no bound)");
-    t.flag("require_convergence", &O::require_convergence, "reject frames whose ICP hit max_iterations");
+    t.flag("require_convergence", &O::require_convergence,
+           "reject frames whose ICP hit max_iterations twice in a row (a capped run continues once)");
     t.flag("degenerate_fallback", &O::degenerate_fallback,
            "degenerate frames take the prediction; otherwise the solver's partial update (held directions) is kept");
     t.number("reset_after_failures", &O::reset_after_failures, 1, 1e6,

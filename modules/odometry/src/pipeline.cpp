@@ -220,6 +220,9 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   const bool startup = !velocity_known_ && o.startup_max_speed > 0.0;
   Registration outcome = startup ? registerAtStartup(source, prediction, frame, result)
                                  : registerFrom(source, prediction, prediction, normalRun(), frame, result);
+  const bool capped = !outcome.converged && outcome.icp_result &&
+                      (outcome.reason == FallbackReason::none || outcome.reason == FallbackReason::not_converged);
+  if (!startup && capped) outcome = continueCapped(source, outcome, prediction, frame, result);
   // With no recent frames to compare with (the first registration, after a map reset), a wrong minimum
   // cannot look poorly supported: RELLIS-3D's frame against itself, 1 m / 15 deg off, converges 1 m off
   // with 60 iterations. The search costs one run per start and keeps the primary result unless a
@@ -235,6 +238,25 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
     inlier_ratio_average_ = inlier_ratio_average_ == 0.0 ? ratio : 0.8 * inlier_ratio_average_ + 0.2 * ratio;
     rms_average_ = rms_average_ == 0.0 ? result.rms_residual : 0.8 * rms_average_ + 0.2 * result.rms_residual;
   }
+  return outcome;
+}
+
+OdometryPipeline::Registration OdometryPipeline::continueCapped(const Cloud& source, const Registration& capped,
+                                                                const Eigen::Isometry3d& prediction, std::size_t frame,
+                                                                FrameResult& result) {
+  // A run that hits the iteration cap is often still sliding one way along a weakly held direction
+  // (off-road vegetation, distorted sweeps), not caught in a wrong minimum: the cheapest next hypothesis
+  // is to keep going. On a simulated RELLIS-like distorted off-road drive 18 % of frames hit the cap of
+  // 30, and the hypothesis search kept the capped estimate on at least 487 of 491, at ten times a median
+  // frame's CPU (docs/config.md). Still capped after this, the frame counts as poorly supported.
+  const int first_iterations = result.iterations;
+  FrameResult continued = result;
+  Registration outcome = registerFrom(source, *capped.icp_result, prediction, normalRun(), frame, continued);
+  // Failing a check now (or capped again, with require_convergence) keeps the first run's verdict.
+  if (outcome.reason != FallbackReason::none) return capped;
+  outcome.start = prediction;  // the motion model's error is the prediction's (accept())
+  result = continued;
+  result.iterations += first_iterations;
   return outcome;
 }
 

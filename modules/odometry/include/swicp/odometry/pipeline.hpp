@@ -99,6 +99,9 @@ class OdometryPipeline {
   /// One ICP run from `start`, checked against `prediction`; does not touch the pipeline's state.
   Registration registerFrom(const Cloud& source, const Eigen::Isometry3d& start, const Eigen::Isometry3d& prediction,
                             const IcpRun& run, std::size_t frame, FrameResult& result);
+  /// A capped run continued from where it stopped, for another max_iterations (pipeline.cpp).
+  Registration continueCapped(const Cloud& source, const Registration& capped, const Eigen::Isometry3d& prediction,
+                              std::size_t frame, FrameResult& result);
   [[nodiscard]] IcpRun normalRun() const;
   /// Range (m) at which a rotation error is measured (adaptive threshold, recovery trigger).
   [[nodiscard]] double rotationLever() const;

@@ -109,7 +109,8 @@ def test_overrides_reach_the_pipeline(small_sequence):
     odometry = swicp.Odometry(overrides={"registration.max_iterations": 1, "odometry.deskew": False})
     for frame in list(small_sequence)[:4]:
         odometry.register_frame(frame.points, frame.labels, frame.probs)
-        assert odometry.last_frame["iterations"] <= 1
+        # A run that hits the cap continues once before it is searched (docs/config.md, "Recovery search").
+        assert odometry.last_frame["iterations"] <= 2
     assert odometry.config_file.endswith("semantickitti/default.ini")
 
 

@@ -203,13 +203,16 @@ TEST(OdometryPipeline, ScanFromADifferentPlaceIsRejectedAndTrackingRecovers) {
 }
 
 /// The drive, 4 m further along from frame 8 on.
-// Fewer iterations than the 4 m jump below takes from the prediction (27), more than half of them.
-constexpr int kCappedIterations = 15;
-
 Eigen::Isometry3d jumpedDrivePose(std::size_t i) {
   Eigen::Isometry3d p = drivePose(i);
   if (i >= 8) p.translation().x() += 4.0;
   return p;
+}
+
+DriveResult driveJumped(OdometryPipeline& pipeline, std::size_t count) {
+  const auto scene = swicp::test::street();
+  return drive(pipeline, count,
+               [&](std::size_t i) { return scene.scan(jumpedDrivePose(i), 500 + static_cast<std::uint32_t>(i)); });
 }
 
 // From frame 8 on the sensor is 4 m further along than constant velocity predicts (a dropped stretch
@@ -217,16 +220,16 @@ Eigen::Isometry3d jumpedDrivePose(std::size_t i) {
 // not rejected for its size (a hand-held turn or a sparse keyframe stream looks just like this).
 TEST(OdometryPipeline, SuddenJumpThatTheScanSupportsIsFollowed) {
   OdometryPipeline pipeline(testConfig(), std::nullopt);
-  const auto scene = swicp::test::street();
-  const auto truth = jumpedDrivePose;
-  const DriveResult run =
-      drive(pipeline, 12, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run = driveJumped(pipeline, 12);
   for (std::size_t i = 8; i < 12; ++i) {
     EXPECT_FALSE(run.frames[i].fallback) << "frame " << i << " "
                                          << swicp::odometry::fallbackReasonName(run.frames[i].reason);
-    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+    EXPECT_LT(translationError(run.frames[i].pose, jumpedDrivePose(i)), 0.05) << "frame " << i;
   }
 }
+
+// Fewer iterations than the 4 m jump takes from the prediction (27), more than half of them.
+constexpr int kCappedIterations = 15;
 
 // The same jump with an iteration cap too low to reach it in one run: the run that hits the cap goes on
 // from where it stopped (iterations counts both runs) and is accepted as ICP's own result, without the
@@ -235,17 +238,14 @@ TEST(OdometryPipeline, ARunThatHitsTheIterationCapContinuesFromWhereItStopped) {
   OdometryConfig config = testConfig();
   config.registration.max_iterations = kCappedIterations;
   OdometryPipeline pipeline(config, std::nullopt);
-  const auto scene = swicp::test::street();
-  const auto truth = jumpedDrivePose;
-  const DriveResult run =
-      drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run = driveJumped(pipeline, 9);
   const FrameResult& jumped = run.frames[8];
   EXPECT_FALSE(jumped.fallback) << swicp::odometry::fallbackReasonName(jumped.reason);
   EXPECT_GT(jumped.iterations, kCappedIterations);
   EXPECT_LE(jumped.iterations, 2 * kCappedIterations);
   EXPECT_FALSE(jumped.recovered);
   EXPECT_EQ(jumped.hypothesis, "prediction");
-  EXPECT_LT(translationError(jumped.pose, truth(8)), 0.05);
+  EXPECT_LT(translationError(jumped.pose, jumpedDrivePose(8)), 0.05);
 }
 
 // The old car-like bound is still available on request, and then rejects the same jump.
@@ -253,10 +253,7 @@ TEST(OdometryPipeline, ExplicitCorrectionBoundRejectsTheJump) {
   OdometryConfig config = testConfig();
   config.odometry.max_correction_translation = 1.5;
   OdometryPipeline pipeline(config, std::nullopt);
-  const auto scene = swicp::test::street();
-  const auto truth = jumpedDrivePose;
-  const DriveResult run =
-      drive(pipeline, 9, [&](std::size_t i) { return scene.scan(truth(i), 500 + static_cast<std::uint32_t>(i)); });
+  const DriveResult run = driveJumped(pipeline, 9);
   EXPECT_TRUE(run.frames[8].fallback);
   EXPECT_EQ(run.frames[8].reason, FallbackReason::implausible_update);
   EXPECT_TRUE(run.frames[8].pose.matrix().allFinite());
@@ -280,7 +277,7 @@ TEST(OdometryPipeline, RecoverySearchFindsAnUnpredictedTurn) {
   EXPECT_TRUE(turned.recovered);
   EXPECT_NE(turned.hypothesis, "prediction");
   for (std::size_t i = 8; i < 11; ++i) {
-    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+    EXPECT_LT(translationError(run.frames[i].pose, jumpedDrivePose(i)), 0.05) << "frame " << i;
     const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
     EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
   }
@@ -304,7 +301,7 @@ TEST(OdometryPipeline, RecoverySearchFindsATurnThatReverses) {
   EXPECT_FALSE(reversed.fallback) << swicp::odometry::fallbackReasonName(reversed.reason);
   EXPECT_TRUE(reversed.recovered);
   for (std::size_t i = 7; i < 10; ++i) {
-    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
+    EXPECT_LT(translationError(run.frames[i].pose, jumpedDrivePose(i)), 0.05) << "frame " << i;
     const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
     EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
   }

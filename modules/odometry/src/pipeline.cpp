@@ -220,9 +220,9 @@ OdometryPipeline::Registration OdometryPipeline::registerScan(const Cloud& sourc
   const bool startup = !velocity_known_ && o.startup_max_speed > 0.0;
   Registration outcome = startup ? registerAtStartup(source, prediction, frame, result)
                                  : registerFrom(source, prediction, prediction, normalRun(), frame, result);
-  const bool capped = !outcome.converged && outcome.icp_result &&
+  const bool capped = !startup && !outcome.converged && outcome.icp_result &&
                       (outcome.reason == FallbackReason::none || outcome.reason == FallbackReason::not_converged);
-  if (!startup && capped) outcome = continueCapped(source, outcome, prediction, frame, result);
+  if (capped) outcome = continueCapped(source, outcome, prediction, frame, result);
   // With no recent frames to compare with (the first registration, after a map reset), a wrong minimum
   // cannot look poorly supported: RELLIS-3D's frame against itself, 1 m / 15 deg off, converges 1 m off
   // with 60 iterations. The search costs one run per start and keeps the primary result unless a

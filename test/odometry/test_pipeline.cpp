@@ -277,7 +277,7 @@ TEST(OdometryPipeline, RecoverySearchFindsAnUnpredictedTurn) {
   EXPECT_TRUE(turned.recovered);
   EXPECT_NE(turned.hypothesis, "prediction");
   for (std::size_t i = 8; i < 11; ++i) {
-    EXPECT_LT(translationError(run.frames[i].pose, jumpedDrivePose(i)), 0.05) << "frame " << i;
+    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
     const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
     EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
   }
@@ -301,7 +301,7 @@ TEST(OdometryPipeline, RecoverySearchFindsATurnThatReverses) {
   EXPECT_FALSE(reversed.fallback) << swicp::odometry::fallbackReasonName(reversed.reason);
   EXPECT_TRUE(reversed.recovered);
   for (std::size_t i = 7; i < 10; ++i) {
-    EXPECT_LT(translationError(run.frames[i].pose, jumpedDrivePose(i)), 0.05) << "frame " << i;
+    EXPECT_LT(translationError(run.frames[i].pose, truth(i)), 0.05) << "frame " << i;
     const Eigen::AngleAxisd error((run.frames[i].pose.inverse() * truth(i)).rotation());
     EXPECT_LT(error.angle(), 0.2 * std::numbers::pi / 180.0) << "frame " << i;
   }

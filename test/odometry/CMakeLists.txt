@@ -1,7 +1,7 @@
 swicp_add_test(test_odometry
   SOURCES test_config.cpp test_preprocess.cpp test_motion.cpp test_frames_csv.cpp test_scan_scale.cpp
           test_pipeline.cpp test_runner.cpp test_real_platforms.cpp test_pseudo_classes.cpp test_pseudo_changes.cpp
-          test_elevation_calibration.cpp test_deskew.cpp
+          test_elevation_calibration.cpp test_deskew.cpp test_startup.cpp
   LIBS swicp::odometry swicp::output swicp::sim)
 
 # The CLI itself: error messages and an end-to-end run through the simulator.

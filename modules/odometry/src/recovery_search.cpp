@@ -15,7 +15,8 @@
 //
 // Startup (velocity unknown): ICP from forward offsets up to startup_max_speed x frame interval, each a
 // full registration, ties to the smaller offset, only points within max_range - reach - cap of the
-// sensor scored (the band a moving sensor sees newly at its far end would favour the standing start).
+// sensor scored (the band a moving sensor sees newly at its far end would favour the standing start);
+// among results that fit alike, clearly smaller point-to-plane residuals decide.
 // Recovery: every hypothesis registered coarsely (a subsample, widened correspondence distance, few
 // iterations), the best kRefined refined with the normal settings, the primary result kept unless one
 // of them fits clearly better.
@@ -46,8 +47,9 @@ constexpr double kNoWorseResidual = 1.05;  // a hypothesis replacing a passing p
 // alias (guard-rail posts 2 m apart on a flat highway) fits as well as the truth, and only the prior,
 // which the primary started from, tells them apart.
 constexpr double kAliasResidual = 0.9;
-constexpr double kObservedRadius = 3.0;  // in misfit caps: farther from every map point = unobserved
-constexpr double kMinObserved = 0.1;     // a hypothesis must put this fraction of the scan on the map
+constexpr double kStartupMisfitTolerance = 1.05;  // startup misfits this close count as alike (registerAtStartup)
+constexpr double kObservedRadius = 3.0;           // in misfit caps: farther from every map point = unobserved
+constexpr double kMinObserved = 0.1;              // a hypothesis must put this fraction of the scan on the map
 
 Cloud strided(const Cloud& source, std::size_t target) {
   if (source.size() <= target) return source;
@@ -242,27 +244,44 @@ OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& 
   const double reach = offsets.empty() ? 0.0 : (prediction.inverse() * offsets.back().start).translation().norm();
   const double cap = misfitCap();
   const double scored_range = std::max(0.0, o.max_range - reach - cap);
+  struct Start {
+    Registration outcome;
+    FrameResult result;
+    double misfit;
+  };
+  std::vector<Start> starts;  // the standing start first, then the offsets in increasing order
   FrameResult first_result = result;
-  Registration first = registerFrom(source, prediction, prediction, normalRun(), frame, first_result);
-  Registration best = first;
-  FrameResult best_result = first_result;
-  bool have_best = first.reason == FallbackReason::none;
-  double best_misfit = have_best ? misfit(source, first.pose, cap, scored_range) : 0.0;
+  const Registration first = registerFrom(source, prediction, prediction, normalRun(), frame, first_result);
+  if (first.reason == FallbackReason::none)
+    starts.push_back({first, first_result, misfit(source, first.pose, cap, scored_range)});
   for (const Hypothesis& offset : offsets) {
     FrameResult trial = result;
     Registration outcome = registerFrom(source, offset.start, prediction, normalRun(), frame, trial);
     if (outcome.reason != FallbackReason::none) continue;
-    const double fit = misfit(source, outcome.pose, cap, scored_range);
-    if (!have_best || fit < best_misfit) {
-      outcome.hypothesis = offset.name;  // its start stays the offset: that was the motion guess
-      best = outcome;
-      best_result = trial;
-      best_misfit = fit;
-      have_best = true;
+    outcome.hypothesis = offset.name;  // its start stays the offset: that was the motion guess
+    starts.push_back({outcome, trial, misfit(source, outcome.pose, cap, scored_range)});
+  }
+  if (starts.empty()) {
+    result = first_result;  // every start failed: report the standing start's failure
+    return first;
+  }
+  const auto fits_better = [](const Start& a, const Start& b) { return a.misfit < b.misfit; };
+  const Start* best = &*std::min_element(starts.begin(), starts.end(), fits_better);  // ties: the smaller offset
+  // The misfit counts a point with no map point near it at the full cap, and a sensor at speed puts more
+  // of its scan where the first scan did not look (its blind circle, behind occluders): on a simulated
+  // highway at 25 m/s the true motion scored 3 % worse than an alias 2 m short of it along the
+  // guard-rail posts, whose faces then left a point-to-plane rms 1.7x the truth's (docs/results.md).
+  // Within that tolerance a start whose inliers fit clearly better wins, as an alias must in the search.
+  const Start* chosen = best;
+  for (const Start& start : starts) {
+    if (start.misfit <= kStartupMisfitTolerance * best->misfit &&
+        start.result.rms_residual < kAliasResidual * best->result.rms_residual &&
+        start.result.rms_residual < chosen->result.rms_residual) {
+      chosen = &start;
     }
   }
-  result = have_best ? best_result : first_result;  // every start failed: report the standing start's failure
-  return best;
+  result = chosen->result;
+  return chosen->outcome;
 }
 
 }  // namespace swicp::odometry

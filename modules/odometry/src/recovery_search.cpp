@@ -62,6 +62,33 @@ Cloud strided(const Cloud& source, std::size_t target) {
   return out;
 }
 
+struct StartupFit {
+  double misfit;
+  double rms_residual;
+};
+
+/// Index of the startup result to keep: the smallest misfit (ties: the earlier, smaller offset), unless
+/// results that fit alike leave clearly smaller point-to-plane residuals. The misfit counts a point with
+/// no map point near it at the full cap, and a sensor at speed puts more of its scan where the first
+/// scan did not look (its blind circle, behind occluders): on a simulated highway at 25 m/s the true
+/// motion scored 3 % worse than an alias 2 m short of it along the guard-rail posts, whose faces left a
+/// point-to-plane rms 1.6x the truth's (docs/results.md section 5). As in the recovery search, an alias
+/// must fit its inliers clearly better (kAliasResidual) to win.
+std::size_t chosenStartup(const std::vector<StartupFit>& fits) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < fits.size(); ++i)
+    if (fits[i].misfit < fits[best].misfit) best = i;
+  std::size_t chosen = best;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    if (fits[i].misfit <= kStartupMisfitTolerance * fits[best].misfit &&
+        fits[i].rms_residual < kAliasResidual * fits[best].rms_residual &&
+        fits[i].rms_residual < fits[chosen].rms_residual) {
+      chosen = i;
+    }
+  }
+  return chosen;
+}
+
 std::string signedNumber(double value) {
   std::ostringstream out;
   out << (value > 0 ? "+" : "") << value;
@@ -247,41 +274,30 @@ OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& 
   struct Start {
     Registration outcome;
     FrameResult result;
-    double misfit;
   };
   std::vector<Start> starts;  // the standing start first, then the offsets in increasing order
+  std::vector<StartupFit> fits;
   FrameResult first_result = result;
   const Registration first = registerFrom(source, prediction, prediction, normalRun(), frame, first_result);
-  if (first.reason == FallbackReason::none)
-    starts.push_back({first, first_result, misfit(source, first.pose, cap, scored_range)});
+  if (first.reason == FallbackReason::none) {
+    starts.push_back({first, first_result});
+    fits.push_back({misfit(source, first.pose, cap, scored_range), first_result.rms_residual});
+  }
   for (const Hypothesis& offset : offsets) {
     FrameResult trial = result;
     Registration outcome = registerFrom(source, offset.start, prediction, normalRun(), frame, trial);
     if (outcome.reason != FallbackReason::none) continue;
     outcome.hypothesis = offset.name;  // its start stays the offset: that was the motion guess
-    starts.push_back({outcome, trial, misfit(source, outcome.pose, cap, scored_range)});
+    starts.push_back({outcome, trial});
+    fits.push_back({misfit(source, outcome.pose, cap, scored_range), trial.rms_residual});
   }
   if (starts.empty()) {
     result = first_result;  // every start failed: report the standing start's failure
     return first;
   }
-  const auto fits_better = [](const Start& a, const Start& b) { return a.misfit < b.misfit; };
-  const Start* best = &*std::min_element(starts.begin(), starts.end(), fits_better);  // ties: the smaller offset
-  // The misfit counts a point with no map point near it at the full cap, and a sensor at speed puts more
-  // of its scan where the first scan did not look (its blind circle, behind occluders): on a simulated
-  // highway at 25 m/s the true motion scored 3 % worse than an alias 2 m short of it along the
-  // guard-rail posts, whose faces then left a point-to-plane rms 1.7x the truth's (docs/results.md).
-  // Within that tolerance a start whose inliers fit clearly better wins, as an alias must in the search.
-  const Start* chosen = best;
-  for (const Start& start : starts) {
-    if (start.misfit <= kStartupMisfitTolerance * best->misfit &&
-        start.result.rms_residual < kAliasResidual * best->result.rms_residual &&
-        start.result.rms_residual < chosen->result.rms_residual) {
-      chosen = &start;
-    }
-  }
-  result = chosen->result;
-  return chosen->outcome;
+  const Start& chosen = starts[chosenStartup(fits)];
+  result = chosen.result;
+  return chosen.outcome;
 }
 
 }  // namespace swicp::odometry

@@ -1,11 +1,22 @@
 // Online adaptive class weights (issue #11): lambda per category (or class) from how consistent that
 // group's point-to-plane residuals have been over recent frames, no ground truth. Per frame, the last
 // batch the host passes (the final ICP iteration, near convergence) gives each group's robust residual
-// scale, the median |r|; an exponential average over `window` frames smooths it. A group's weight is the
+// scale, the median |r|; an exponential average over `window` frames smooths it, starting from the
+// scene's scale (until a group has been seen, nothing says it fits differently: adopting its first
+// frame outright let a young map's sparse posts fix the structure weight at 0.25 from frame 2 on a
+// simulated highway, docs/results.md section 10). A group's weight is the
 // inverse-variance ratio against the whole scene's scale, (s_scene / s_group)^2, clamped to
 // [min_weight, max_weight]: a class that fits worse than the rest in this environment (foliage that
 // moves, a parked car that drives off) loses weight while the run goes on; one that fits better gains.
-// Groups not yet seen in min_points correspondences keep weight 1.
+// Groups not yet seen in min_points correspondences keep weight 1. Only correspondences to map points
+// observed in min_observations frames count (as for the stability stage, a point seen once has a
+// normal from a single scan's sampling, which says more about the map's age than about the class).
+//
+// A group that carries most of the scene's information along its weakest translation direction (the
+// forward direction of a highway, which only posts and signs pin) is never weighed below 1: nothing
+// else can check it there, and its residuals grow exactly because it disagrees with a pose the rest
+// cannot fix. Down-weighting it would feed on itself (on a simulated highway the structure weight fell
+// to 0.13 while the forward error grew to 27 cm per frame, docs/results.md section 10).
 //
 // State is per policy object, i.e. per run; it changes only at frame boundaries and from the batches'
 // contents, which do not depend on the host's thread count, so runs are deterministic.
@@ -17,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "swicp/weighting/plugin_helpers.hpp"
 
 namespace {
@@ -26,11 +39,13 @@ using swicp::plugin::ParameterError;
 
 class AdaptiveClassWeight {
  public:
-  static constexpr std::array<swicp_param_doc, 6> kParams = {{
+  static constexpr std::array<swicp_param_doc, 7> kParams = {{
       {"group", "category", "category|class", "what gets its own weight: the label's category or the class itself"},
       {"label_source", "scan", "scan|map", "whose label assigns a correspondence to a group"},
       {"window", "10", "[1, 10000]", "frames the residual scales are averaged over (exponential, 1/window)"},
       {"min_points", "20", "integer [1, 1000000]", "correspondences a group needs in a frame to update its scale"},
+      {"min_observations", "1", "integer [1, 1000000]",
+       "a correspondence counts towards the scales only if its map point was observed in this many frames"},
       {"min_weight", "0.1", "[0, 1]", "lower bound of a group's weight"},
       {"max_weight", "2", "[1, 1000]", "upper bound of a group's weight"},
   }};
@@ -43,6 +58,7 @@ class AdaptiveClassWeight {
     policy->use_map_label_ = p.text("label_source") == "map";
     policy->alpha_ = 1.0 / p.real("window");
     policy->min_points_ = static_cast<std::size_t>(p.integer("min_points"));
+    policy->min_observations_ = static_cast<std::uint32_t>(p.integer("min_observations"));
     policy->min_weight_ = p.real("min_weight");
     policy->max_weight_ = p.real("max_weight");
     const bool by_class = p.text("group") == "class";
@@ -63,6 +79,7 @@ class AdaptiveClassWeight {
     policy->scale_.assign(groups, 0.0);
     policy->weight_.assign(groups, 1.0F);
     policy->residuals_.resize(groups);
+    policy->information_.resize(groups);
     return policy;
   }
 
@@ -73,14 +90,19 @@ class AdaptiveClassWeight {
     }
     // Only the frame's last batch counts: overwrite what the earlier iterations left.
     for (auto& r : residuals_) r.clear();
+    for (auto& h : information_) h.setZero();
     scene_residuals_.clear();
     const std::uint32_t* labels = use_map_label_ ? batch.target_label : batch.source_label;
     for (std::size_t i = 0; i < batch.count; ++i) {
       const std::uint32_t group = swicp::plugin::lookup(group_of_, labels[i], unknown_group_);
+      weights[i] = weight_[group];
+      const Eigen::Vector3d normal(batch.target_normal[3 * i], batch.target_normal[3 * i + 1],
+                                   batch.target_normal[3 * i + 2]);
+      information_[group] += normal * normal.transpose();
+      if (batch.target_observations[i] < min_observations_) continue;
       const float magnitude = std::abs(batch.residual[i]);
       residuals_[group].push_back(magnitude);
       scene_residuals_.push_back(magnitude);
-      weights[i] = weight_[group];
     }
   }
 
@@ -120,18 +142,38 @@ class AdaptiveClassWeight {
     for (std::size_t g = 0; g < residuals_.size(); ++g) {
       if (residuals_[g].size() < min_points_) continue;
       // A perfect fit (median 0) would give an infinite weight; max_weight caps it below.
-      scale_[g] = smoothed(scale_[g], std::max(median(residuals_[g]), 1e-6));
+      scale_[g] = smoothed(scale_[g] > 0.0 ? scale_[g] : scene_scale_, std::max(median(residuals_[g]), 1e-6));
     }
+    const std::vector<bool> holding = holdsWeakestDirection();
     for (std::size_t g = 0; g < residuals_.size(); ++g) {
       if (scale_[g] <= 0.0) continue;
       const double ratio = scene_scale_ / scale_[g];
-      weight_[g] = static_cast<float>(std::clamp(ratio * ratio, min_weight_, max_weight_));
+      const double lower = holding[g] ? std::max(1.0, min_weight_) : min_weight_;
+      weight_[g] = static_cast<float>(std::clamp(ratio * ratio, lower, max_weight_));  // lower <= 1 <= max_weight
     }
   }
 
+  /// Per group: does it hold more than half of the scene's information (sum of n n^T over the frame's
+  /// last batch) along the direction the scene constrains least?
+  std::vector<bool> holdsWeakestDirection() const {
+    Eigen::Matrix3d scene = Eigen::Matrix3d::Zero();
+    for (const auto& h : information_) scene += h;
+    std::vector<bool> holding(information_.size(), false);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(scene);
+    const Eigen::Vector3d weakest = solver.eigenvectors().col(0);
+    const double total = weakest.dot(scene * weakest);
+    if (!(total > 0.0)) return holding;
+    for (std::size_t g = 0; g < information_.size(); ++g)
+      holding[g] = weakest.dot(information_[g] * weakest) > kHoldingShare * total;
+    return holding;
+  }
+
+  static constexpr double kHoldingShare = 0.5;
   bool use_map_label_ = false;
   double alpha_ = 0.1;
   std::size_t min_points_ = 20;
+  std::uint32_t min_observations_ = 1;
   double min_weight_ = 0.1;
   double max_weight_ = 2.0;
   std::uint32_t unknown_group_ = 0;
@@ -141,10 +183,11 @@ class AdaptiveClassWeight {
   std::vector<float> weight_;                  // per group: the weight applied in the current frame
   std::vector<std::vector<float>> residuals_;  // per group: |r| of the current frame's latest batch
   std::vector<float> scene_residuals_;
-  std::vector<std::string> report_names_;  // per group
+  std::vector<Eigen::Matrix3d> information_;  // per group: sum of n n^T over the frame's latest batch
+  std::vector<std::string> report_names_;     // per group
   std::uint64_t frame_ = ~std::uint64_t{0};
 };
 
 }  // namespace
 
-SWICP_WEIGHT_PLUGIN(AdaptiveClassWeight, "adaptive_class_weight", "1.0.0")
+SWICP_WEIGHT_PLUGIN(AdaptiveClassWeight, "adaptive_class_weight", "1.1.0")

@@ -65,6 +65,49 @@ TEST(AdaptiveClassWeightPlugin, AveragesOverTheWindowAndIsDeterministic) {
   EXPECT_NEAR(vegetation_weights[4], 0.64F, 1e-5);
 }
 
+TEST(AdaptiveClassWeightPlugin, AGroupsFirstScaleStartsFromTheScenes) {
+  // Until a group has been seen nothing says it fits differently: its first frame moves its scale one
+  // window step from the scene's, 0.75 * 2 cm + 0.25 * 4 cm = 2.5 cm, so (0.02 / 0.025)^2 = 0.64.
+  DirectPolicy policy("adaptive_class_weight", {{"window", "4"}, {"min_points", "5"}});
+  (void)policy.compute(scene(0, 0.04F));
+  EXPECT_NEAR(policy.compute(scene(1, 0.04F)).back(), 0.64F, 1e-5);
+}
+
+TEST(AdaptiveClassWeightPlugin, ResidualsOnYoungMapPointsDoNotCount) {
+  const auto vegetation_weight = [](std::uint32_t observations) {
+    DirectPolicy policy("adaptive_class_weight", {{"window", "1"}, {"min_points", "5"}, {"min_observations", "3"}});
+    BatchData batch;
+    for (int i = 0; i < 60; ++i) batch.add({kBuilding, 1.0F, kBuilding, 1.0F, 0.02F, 10});
+    for (int i = 0; i < 40; ++i) batch.add({kVegetation, 1.0F, kVegetation, 1.0F, 0.2F, observations});
+    (void)policy.compute(batch);
+    batch.setFrame(1);
+    return policy.compute(batch).back();
+  };
+  EXPECT_FLOAT_EQ(vegetation_weight(2), 1.0F);  // map points seen twice: not evidence yet
+  EXPECT_FLOAT_EQ(vegetation_weight(3), 0.1F);
+}
+
+TEST(AdaptiveClassWeightPlugin, AGroupThatAloneHoldsTheWeakestDirectionKeepsItsWeight) {
+  // Road holds z, vegetation y, and the few poles alone hold x, the weakest direction: their residuals
+  // are 10x the scene's, yet nothing else could check them there. Once cars face x too, they can.
+  constexpr std::uint32_t kPole = 80;
+  constexpr std::uint32_t kRoad = 40;
+  constexpr std::uint32_t kCar = 10;
+  const auto pole_weight = [](int cars_facing_x) {
+    DirectPolicy policy("adaptive_class_weight", kImmediate);
+    BatchData batch;
+    for (int i = 0; i < 80; ++i) batch.add({kRoad, 1.0F, kRoad, 1.0F, 0.02F, 10, {0.0F, 0.0F, 1.0F}});
+    for (int i = 0; i < 70; ++i) batch.add({kVegetation, 1.0F, kVegetation, 1.0F, 0.02F, 10, {0.0F, 1.0F, 0.0F}});
+    for (int i = 0; i < cars_facing_x; ++i) batch.add({kCar, 1.0F, kCar, 1.0F, 0.02F, 10, {1.0F, 0.0F, 0.0F}});
+    for (int i = 0; i < 20; ++i) batch.add({kPole, 1.0F, kPole, 1.0F, 0.2F, 10, {1.0F, 0.0F, 0.0F}});
+    (void)policy.compute(batch);
+    batch.setFrame(1);
+    return policy.compute(batch).back();
+  };
+  EXPECT_FLOAT_EQ(pole_weight(0), 1.0F);
+  EXPECT_FLOAT_EQ(pole_weight(40), 0.1F);  // the cars hold 2/3 of x: the poles are judged like the rest
+}
+
 TEST(AdaptiveClassWeightPlugin, GroupsByClassWhenAsked) {
   DirectPolicy policy("adaptive_class_weight", {{"window", "1"}, {"min_points", "5"}, {"group", "class"}});
   BatchData batch;  // car and truck (both vehicle): only the car misfits

@@ -18,7 +18,7 @@ void BatchData::add(const Correspondence& c) {
   const float x = static_cast<float>(size());
   source_xyz_.insert(source_xyz_.end(), {x, 0.0F, c.residual});
   target_xyz_.insert(target_xyz_.end(), {x, 0.0F, 0.0F});
-  normal_.insert(normal_.end(), {0.0F, 0.0F, 1.0F});
+  normal_.insert(normal_.end(), c.normal.begin(), c.normal.end());
   source_label_.push_back(c.scan_label);
   source_probability_.push_back(c.scan_probability);
   target_label_.push_back(c.map_label);

@@ -1,5 +1,6 @@
 #pragma once
 // Hand-made correspondence batches and direct access to one plugin policy, for formula tests.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -18,6 +19,7 @@ struct Correspondence {
   float map_probability = 1.0F;
   float residual = 0.0F;
   std::uint32_t observations = 10;
+  std::array<float, 3> normal = {0.0F, 0.0F, 1.0F};
 };
 
 /// Owns the arrays a swicp_weight_batch points into.

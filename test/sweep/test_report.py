@@ -159,3 +159,23 @@ def test_state_columns_of_frames_csv_get_their_own_plot(tmp_path):
     assert len(root.findall(".//{http://www.w3.org/2000/svg}polyline")) == 2
     assert "adaptive.lambda_vegetation" in path.read_text()
     assert plots.state_columns([{"frame": "0", "weight_road": "1"}]) == []
+
+
+def test_every_config_that_reports_state_gets_a_state_plot(fake_sweep, sweep_tool):
+    # hard_filter is neither the baseline nor the best, whose plots the report shows; its reported state
+    # (an adaptive stage's lambda, say) is plotted all the same.
+    sweep, values = fake_sweep
+    for job, _ in values.values():
+        if job["config"] != "hard_filter":
+            continue
+        frames = os.path.join(layout.output_dir(str(sweep), job["id"]), "frames.csv")
+        lines = open(frames).read().splitlines()
+        rows = [lines[0] + ",adaptive.lambda_road"] + [line + f",{1.0 + 0.01 * i}" for i, line in enumerate(lines[1:])]
+        with open(frames, "w") as f:
+            f.write("\n".join(rows) + "\n")
+    sweep_tool("report", sweep, "--train-seeds", "1-4", "--test-seeds", "5-16")
+    plots_dir = sweep / "report" / "plots"
+    for scenario in ("urban", "offroad"):
+        assert (plots_dir / f"{scenario}_state_hard_filter.svg").is_file()
+        assert not (plots_dir / f"{scenario}_state_preset_a.svg").exists()  # the best reports no state
+    assert "state over time (hard_filter)" in (sweep / "report" / "report.md").read_text()

@@ -93,10 +93,14 @@ def scenario_plots(folder, scenario, runs, best, baseline="uniform"):
     if best in frames:
         emit("weight_mass", f"{scenario}{seed_text}: per-category weight mass ({best})",
              lambda p: weight_mass_plot(p, f"{scenario}{seed_text}: weight mass per category, {best}", frames[best]))
-    for config, config_frames in frames.items():
+    # Every config whose stages report state gets its plot, not only the two shown above: the state of
+    # an adaptive config is what explains it most when it is not the best.
+    for config in example:
+        config_frames = frames[config] if config in frames else collect.read_frames(
+            os.path.join(example[config]["out"], "frames.csv"))
         if state_columns(config_frames):
             emit("state_" + re.sub(r"[^A-Za-z0-9._-]+", "-", config), f"{scenario}{seed_text}: weight-stage state over time ({config})",
-                 lambda p, c=config: state_plot(p, f"{scenario}{seed_text}: reported state, {c}", frames[c]))
+                 lambda p, c=config, f=config_frames: state_plot(p, f"{scenario}{seed_text}: reported state, {c}", f))
     emit("runtime", f"{scenario}{seed_text}: runtime per frame",
          lambda p: runtime_plot(p, f"{scenario}{seed_text}: runtime per frame", list(frames.items())))
     return written

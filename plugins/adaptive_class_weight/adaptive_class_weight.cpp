@@ -16,7 +16,7 @@
 // forward direction of a highway, which only posts and signs pin) is never weighed below 1: nothing
 // else can check it there, and its residuals grow exactly because it disagrees with a pose the rest
 // cannot fix. Down-weighting it would feed on itself (on a simulated highway the structure weight fell
-// to 0.13 while the forward error grew to 27 cm per frame, docs/results.md section 10).
+// to 0.12 while the forward error grew to 22 cm per frame, docs/results.md section 10).
 //
 // State is per policy object, i.e. per run; it changes only at frame boundaries and from the batches'
 // contents, which do not depend on the host's thread count, so runs are deterministic.
@@ -148,8 +148,8 @@ class AdaptiveClassWeight {
     for (std::size_t g = 0; g < residuals_.size(); ++g) {
       if (scale_[g] <= 0.0) continue;
       const double ratio = scene_scale_ / scale_[g];
-      const double lower = holding[g] ? std::max(1.0, min_weight_) : min_weight_;
-      weight_[g] = static_cast<float>(std::clamp(ratio * ratio, lower, max_weight_));  // lower <= 1 <= max_weight
+      const double lower = holding[g] ? 1.0 : min_weight_;  // min_weight <= 1 <= max_weight
+      weight_[g] = static_cast<float>(std::clamp(ratio * ratio, lower, max_weight_));
     }
   }
 

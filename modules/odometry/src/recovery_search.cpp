@@ -275,25 +275,23 @@ OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& 
     Registration outcome;
     FrameResult result;
   };
-  std::vector<Start> starts;  // the standing start first, then the offsets in increasing order
+  std::vector<Start> starts;  // the ones that passed: the standing start first, then the offsets in order
   std::vector<StartupFit> fits;
-  FrameResult first_result = result;
-  const Registration first = registerFrom(source, prediction, prediction, normalRun(), frame, first_result);
-  if (first.reason == FallbackReason::none) {
-    starts.push_back({first, first_result});
-    fits.push_back({misfit(source, first.pose, cap, scored_range), first_result.rms_residual});
-  }
-  for (const Hypothesis& offset : offsets) {
+  std::vector<Hypothesis> guesses = {{"prediction", prediction}};
+  guesses.insert(guesses.end(), offsets.begin(), offsets.end());
+  Start first;
+  for (const Hypothesis& guess : guesses) {
     FrameResult trial = result;
-    Registration outcome = registerFrom(source, offset.start, prediction, normalRun(), frame, trial);
+    Registration outcome = registerFrom(source, guess.start, prediction, normalRun(), frame, trial);
+    outcome.hypothesis = guess.name;  // an offset's start stays the offset: that was the motion guess
+    if (&guess == &guesses.front()) first = {outcome, trial};
     if (outcome.reason != FallbackReason::none) continue;
-    outcome.hypothesis = offset.name;  // its start stays the offset: that was the motion guess
-    starts.push_back({outcome, trial});
     fits.push_back({misfit(source, outcome.pose, cap, scored_range), trial.rms_residual});
+    starts.push_back({outcome, trial});
   }
   if (starts.empty()) {
-    result = first_result;  // every start failed: report the standing start's failure
-    return first;
+    result = first.result;  // every start failed: report the standing start's failure
+    return first.outcome;
   }
   const Start& chosen = starts[chosenStartup(fits)];
   result = chosen.result;

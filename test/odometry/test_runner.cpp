@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 #include "swicp/core/error.hpp"
 #include "swicp/io/poses.hpp"
@@ -27,11 +28,19 @@ swicp::odometry::RunSummary runSequence(const RunOptions& options) {
 }
 
 /// A per-process scratch folder: ctest runs each test case as its own process, possibly in parallel,
-/// and a suite fixture in two processes must not rewrite the same sequence under each other.
+/// and a suite fixture in two processes must not rewrite the same sequence under each other. It is
+/// removed when the process exits, so runs do not pile up sequences in the temp dir.
 fs::path testTemp() {
-  const fs::path dir = fs::temp_directory_path() / ("swicp_odometry_tests_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+  struct RemovedAtExit {
+    fs::path dir = fs::temp_directory_path() / ("swicp_odometry_tests_" + std::to_string(::getpid()));
+    ~RemovedAtExit() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  };
+  static const RemovedAtExit scratch;
+  fs::create_directories(scratch.dir);
+  return scratch.dir;
 }
 
 /// KITTI-like velodyne -> camera calibration (camera z = LiDAR x, x = -y, y = -z) with an offset.
@@ -221,7 +230,7 @@ TEST(RunnerRealData, KittiScansMoveLikeOtherIcpImplementations) {
   SWICP_REQUIRE_PATH(sequence);
   RunOptions options;
   options.sequence = sequence;
-  options.output = fs::temp_directory_path() / ("swicp_odometry_out_kitti6_" + std::to_string(::getpid()));
+  options.output = testTemp() / "out_kitti6";
   options.config = fs::path(SWICP_SOURCE_DIR) / "configs" / "semantickitti" / "uniform.ini";
   const auto summary = runSequence(options);
   ASSERT_EQ(summary.poses_lidar.size(), 6U);

@@ -92,3 +92,29 @@ def test_editing_a_config_reruns_its_jobs_only(sweep_tool, tmp_path, shared_cach
     mine.write_text(mine.read_text() + "\n# edited: the job must run again\n")
     _plan(sweep_tool, sweep, shared_cache, "uniform", str(mine), seeds="1")
     assert "1 done already, 1 to run" in sweep_tool("run", sweep, "-j", "2").stdout
+
+
+def test_drop_scans_deletes_a_sequence_once_all_its_jobs_are_done(sweep_tool, tmp_path):
+    cache = tmp_path / "cache"
+    sweep = tmp_path / "sweep"
+    sweep_tool("plan", sweep, "--sequences", TINY, "--configs", "uniform", "hard_filter", "--seeds", "3",
+               "--cache", cache, "--drop-scans")
+    jobs = read_jobs(sweep)
+    assert not cache.exists() or not any(d.is_dir() for d in cache.iterdir())  # planning simulates nothing
+
+    sweep_tool("run-job", sweep, jobs[0]["id"])
+    (folder,) = [d for d in cache.iterdir() if d.is_dir()]
+    assert (folder / "velodyne").is_dir(), "the second config still needs the scans"
+
+    sweep_tool("run-job", sweep, jobs[1]["id"])
+    assert not (folder / "velodyne").exists() and not (folder / "labels").exists()
+    assert not (folder / ".complete").exists() and (folder / ".scans_dropped").is_file()
+    assert len((folder / "poses.txt").read_text().splitlines()) == 15  # the report's ground truth stays
+    report = sweep_tool("report", sweep, "--no-plots")
+    assert report.returncode == 0
+
+    # A job that needs the scans again (here: re-planned with another setting) simulates them again.
+    sweep_tool("plan", sweep, "--sequences", TINY, "--configs", "uniform", "--seeds", "3", "--cache", cache,
+               "--set", "registration.max_iterations=20")
+    sweep_tool("run", sweep, "-j", "1")
+    assert (folder / "velodyne").is_dir() and (folder / ".complete").is_file()

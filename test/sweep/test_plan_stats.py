@@ -200,9 +200,14 @@ def test_run_order_round_robins_over_sequences_so_workers_simulate_in_parallel()
         return {"id": f"{label}_s{seed}_{config}", "sequence": sequence}
     planned = [job(label, seed, config) for label in ("a", "b") for seed in (1, 2) for config in ("u", "h", "p")]
     planned.append({"id": "real_u", "sequence": {"kind": "real", "path": "/data/00"}})
-    order = [j["id"] for j in run.interleave_sequences(planned)]
+    order = [j["id"] for j in run.interleave_sequences(planned, window=8)]
     assert sorted(order) == sorted(j["id"] for j in planned)  # nothing dropped or repeated
     # Each of the five sequences once before any sequence a second time, in the plan's order.
     assert order[:5] == ["a_s1_u", "a_s2_u", "b_s1_u", "b_s2_u", "real_u"]
     assert order[5:9] == ["a_s1_h", "a_s2_h", "b_s1_h", "b_s2_h"]
     assert order[-4:] == ["a_s1_p", "a_s2_p", "b_s1_p", "b_s2_p"]
+    # Two workers: two sequences at a time, each finished before the next two start.
+    windowed = [j["id"] for j in run.interleave_sequences(planned, window=2)]
+    assert windowed[:6] == ["a_s1_u", "a_s2_u", "a_s1_h", "a_s2_h", "a_s1_p", "a_s2_p"]
+    assert windowed[6:12] == ["b_s1_u", "b_s2_u", "b_s1_h", "b_s2_h", "b_s1_p", "b_s2_p"]
+    assert windowed[12:] == ["real_u"]

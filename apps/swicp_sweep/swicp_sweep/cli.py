@@ -17,6 +17,8 @@ def _add_plan_options(p):
     p.add_argument("--config-dir", help="extra folder to look NAME configs up in (first)")
     p.add_argument("--cache", help="folder of simulated sequences, shareable between sweeps (default SWEEP/sequences)")
     p.add_argument("--threads", type=int, default=1, help="swicp_odometry --threads per job (default 1)")
+    p.add_argument("--drop-scans", action="store_true",
+                   help="delete a simulated sequence's scans once all its jobs are done (keeps poses.txt)")
 
 
 def add_run_options(p):

@@ -49,6 +49,8 @@ def run_job(sweep, job):
             return EXIT_FAILED_JOBS
     write_json_atomic(layout.done_marker(sweep, job["id"]),
                       {"fingerprint": layout.job_fingerprint(job), "seconds": time.time() - started})
+    simcache.drop_scans_when_unused(sweep, plan, job, layout.load_jobs(sweep),
+                                    lambda other: layout.job_state(sweep, other) == "done")
     return 0
 
 

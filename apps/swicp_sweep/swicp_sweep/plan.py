@@ -75,7 +75,7 @@ def command_plan(args):
     seeds = parse_seeds(args.seeds) if args.seeds else []
     jobs = expand_jobs(args.sequences, args.configs, seeds, args.set or [], dirs)
     settings = {"bin_dir": bin_dir, "cache_dir": os.path.abspath(args.cache or os.path.join(sweep, "sequences")),
-                "threads": args.threads}
+                "threads": args.threads, "drop_scans": args.drop_scans}
     write_plan(sweep, jobs, settings)
     scenarios = sorted({j["scenario"] for j in jobs})
     print(f"swicp_sweep: planned {len(jobs)} jobs ({len(scenarios)} sequence labels x {len(args.configs)} configs"

@@ -13,7 +13,7 @@ def command_run(args):
     sweep = os.path.abspath(args.sweep)
     layout.load_plan(sweep)
     jobs = layout.load_jobs(sweep)
-    todo = interleave_sequences([job for job in jobs if layout.job_state(sweep, job) != "done"])
+    todo = interleave_sequences([job for job in jobs if layout.job_state(sweep, job) != "done"], args.jobs)
     print(f"swicp_sweep: {len(jobs)} jobs, {len(jobs) - len(todo)} done already, {len(todo)} to run "
           f"({args.backend} backend)", flush=True)
     if todo:
@@ -22,21 +22,26 @@ def command_run(args):
     return report_outcome(sweep, jobs, args.backend, [job["id"] for job in todo])
 
 
-def interleave_sequences(jobs):
-    """The jobs round-robin over their sequences, keeping the plan's order otherwise.
+def interleave_sequences(jobs, window):
+    """The jobs round-robin over their sequences, `window` sequences at a time, keeping the plan's order
+    otherwise.
 
     The plan lists a sequence's configs one after another, so N workers taking jobs in that order all
     wanted the same not-yet-simulated sequence, and N - 1 of them waited on its lock: simulation, the
     slower half of a sweep, ran on one core. Interleaved, the first N jobs need N different sequences.
+    Windows of N sequences (N = the jobs run at a time) finish a sequence's jobs soon after it is made,
+    so with --drop-scans only about 2N sequences are on disk at any time, not all of them.
     """
+    first_seen = {}
     seen = {}
     ranked = []
     for position, job in enumerate(jobs):
         sequence = job["sequence"]
         key = sequence["path"] if sequence["kind"] == "real" else specs.cache_key(sequence)
-        ranked.append((seen.get(key, 0), position, job))
+        first_seen.setdefault(key, len(first_seen))
+        ranked.append((first_seen[key] // max(1, window), seen.get(key, 0), position, job))
         seen[key] = seen.get(key, 0) + 1
-    return [job for _, _, job in sorted(ranked, key=lambda r: r[:2])]
+    return [job for *_, job in sorted(ranked, key=lambda r: r[:3])]
 
 
 def report_outcome(sweep, jobs, backend, submitted):

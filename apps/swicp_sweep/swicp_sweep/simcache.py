@@ -18,6 +18,9 @@ from . import specs, tools
 from .errors import SweepError
 
 COMPLETE = ".complete"
+# Written instead of COMPLETE when the scans were dropped (--drop-scans): the folder keeps its small text
+# files (poses.txt for the report's trajectory plots), and a job that needs the scans again re-simulates.
+SCANS_DROPPED = ".scans_dropped"
 
 
 def ensure_sequence(sequence, cache_dir, bin_dir, log):
@@ -61,3 +64,23 @@ def _simulate(sequence, final, bin_dir, simulator, log):
         f.write(simulator + "\n")
     shutil.rmtree(final, ignore_errors=True)  # an incomplete leftover of an older crash
     os.rename(tmp, final)
+
+
+def drop_scans_when_unused(sweep, plan, job, jobs, is_done):
+    """With the plan's drop_scans: deletes the scans of the job's simulated sequence once every job of the
+    plan that uses the sequence is done. Keeps the folder's files (poses, times, calibration)."""
+    if not plan.get("drop_scans") or job["sequence"]["kind"] == "real":
+        return
+    key = specs.cache_key(job["sequence"])
+    final = os.path.join(plan["cache_dir"], key)
+    with open(final + ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        users = [j for j in jobs if j["sequence"]["kind"] == "sim" and specs.cache_key(j["sequence"]) == key]
+        if not os.path.isfile(os.path.join(final, COMPLETE)) or not all(is_done(j) for j in users):
+            return
+        os.unlink(os.path.join(final, COMPLETE))
+        for entry in os.scandir(final):
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path)
+        with open(os.path.join(final, SCANS_DROPPED), "w") as f:
+            f.write(f"scans deleted after the last of {len(users)} jobs finished (--drop-scans)\n")

@@ -106,8 +106,16 @@ double threadSeconds() {
 
 Eigen::Vector3d framePosition(int f) { return {kStep * static_cast<double>(f), 0.0, 0.0}; }
 
+/// The map benchmarks measure what insert() and removeFarFrom() cost with their normal updates, so they
+/// use an eager map; the odometry's lazy map moves that work to the points the registration matches.
+swicp::map::VoxelMapConfig eagerConfig() {
+  swicp::map::VoxelMapConfig config;
+  config.lazy_normals = false;
+  return config;
+}
+
 /// The map after `frames` pseudo-frames, each inserted and then cropped around its position.
-std::unique_ptr<VoxelMap> buildMap(int frames, const swicp::map::VoxelMapConfig& config = {}) {
+std::unique_ptr<VoxelMap> buildMap(int frames, const swicp::map::VoxelMapConfig& config = eagerConfig()) {
   auto map = std::make_unique<VoxelMap>(config);
   for (int f = 0; f < frames; ++f) {
     map->insert(data().map_frames[static_cast<std::size_t>(f)], static_cast<std::uint32_t>(f));
@@ -155,7 +163,7 @@ BENCHMARK(BM_InsertFrame)->Arg(1)->Arg(2)->UseManualTime()->Iterations(3)->Unit(
 /// Cropping one frame's shell: a 40 m radius so that 0.72 m of motion really drops points (the
 /// scans rarely reach 100 m), including the normal updates of the new map border (thread CPU time).
 void BM_CropFrame(benchmark::State& state) {
-  swicp::map::VoxelMapConfig config;
+  swicp::map::VoxelMapConfig config = eagerConfig();
   config.max_radius = 40.0;
   std::size_t removed = 0;
   std::size_t size = 0;
@@ -175,7 +183,7 @@ BENCHMARK(BM_CropFrame)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillis
 /// First frame into an empty map: every point is new and needs a normal.
 void BM_InsertFirstFrame(benchmark::State& state) {
   for (auto _ : state) {
-    VoxelMap map;
+    VoxelMap map(eagerConfig());
     benchmark::DoNotOptimize(map.insert(data().map_frames.front(), 0));
   }
   state.counters["scan_points"] = static_cast<double>(data().map_frames.front().size());
@@ -187,7 +195,7 @@ void BM_AllNormalsFromScratch(benchmark::State& state) {
   Scan all;
   for (const auto& m : fullMap().points()) all.push_back(ScanPoint(m.x, m.y, m.z));
   for (auto _ : state) {
-    VoxelMap map;
+    VoxelMap map(eagerConfig());
     benchmark::DoNotOptimize(map.insert(all, 0));
   }
   describe(state);

@@ -15,6 +15,13 @@ namespace {
 
 using test::Scan;
 
+/// The tests below check what insert() and removeFarFrom() do to normals: an eager map makes them at once.
+VoxelMapConfig eager() {
+  VoxelMapConfig c;
+  c.lazy_normals = false;
+  return c;
+}
+
 double angleTo(const MapPoint& m, const Eigen::Vector3d& axis) {
   const Eigen::Vector3d n(m.normal_x, m.normal_y, m.normal_z);
   return std::acos(std::min(1.0, std::abs(n.normalized().dot(axis.normalized()))));
@@ -33,7 +40,7 @@ Scan tiltedPlane(float offset, int cells = 24) {
 }
 
 TEST(VoxelMapNormals, PlaneNormalsAreExact) {
-  VoxelMap map;
+  VoxelMap map(eager());
   const Scan plane = tiltedPlane(0.0F);
   map.insert(plane, 0);
   ASSERT_EQ(map.size(), plane.size());
@@ -57,7 +64,7 @@ TEST(VoxelMapNormals, CylinderNormalsAreRadial) {
       const float phi = 2.0F * static_cast<float>(M_PI) * static_cast<float>(a) / static_cast<float>(around);
       scan.push_back(ScanPoint(kRadius * std::cos(phi), kRadius * std::sin(phi), kStep * static_cast<float>(h)));
     }
-  VoxelMapConfig c;
+  VoxelMapConfig c = eager();
   c.max_points_per_voxel = 100;  // a curved surface crosses voxels obliquely: up to ~40 grid points each
   c.min_spacing = 0.1;           // below the 0.2 m grid step
   VoxelMap map(c);
@@ -80,7 +87,7 @@ TEST(VoxelMapNormals, TooFewOrCollinearNeighboursGiveNoNormal) {
   Scan line;
   for (int i = 0; i < 20; ++i) line.push_back(ScanPoint(0.2F * static_cast<float>(i), 0.5F, 0.5F));
   line.push_back(ScanPoint(30.0F, 30.0F, 30.0F));  // isolated
-  VoxelMap map;
+  VoxelMap map(eager());
   map.insert(line, 0);
   for (const MapPoint& m : map.points()) {
     EXPECT_EQ(m.normal_x, 0.0F);
@@ -92,7 +99,7 @@ TEST(VoxelMapNormals, TooFewOrCollinearNeighboursGiveNoNormal) {
 
 /// Re-estimates a normal after every neighbourhood change: the map then equals a freshly built one.
 VoxelMapConfig refreshEveryChange() {
-  VoxelMapConfig c;
+  VoxelMapConfig c = eager();
   c.normal_refresh_changes = 1;
   return c;
 }
@@ -173,7 +180,7 @@ int indexAt(const VoxelMap& map, const Eigen::Vector3f& p) {
 }
 
 TEST(VoxelMapNormals, ThrottledNormalIsRefreshedOnceStale) {
-  VoxelMapConfig c;
+  VoxelMapConfig c = eager();
   c.normal_refresh_changes = 3;
   VoxelMap map(c);
   map.insert(tiltedPlane(0.0F), 0);  // every point gets a normal of z = 0.3 x - 0.2 y + 1
@@ -211,7 +218,7 @@ TEST(VoxelMapNormals, ThrottledNormalIsRefreshedOnceStale) {
 }
 
 TEST(VoxelMapNormals, PointWithoutNormalIsRetriedOnEveryChange) {
-  VoxelMapConfig c;
+  VoxelMapConfig c = eager();
   c.normal_refresh_changes = 10;  // a point with a normal would wait for 10 changes
   VoxelMap map(c);
   // Points on a small planar disc, added one per frame: the first has no normal until it has
@@ -278,7 +285,7 @@ TEST(VoxelMapNormals, ThrottledNormalsStayCloseToExactOnes) {
 
 TEST(VoxelMapNormals, ThreadCountDoesNotChangeTheResult) {
   auto build = [](std::size_t threads) {
-    auto map = std::make_unique<VoxelMap>();
+    auto map = std::make_unique<VoxelMap>();  // lazy: exportCloud() updates every normal
     map->setThreads(threads);
     for (std::uint32_t f = 0; f < 3; ++f) map->insert(structuredScene(10 + f, static_cast<float>(f)), f);
     return map->exportCloud();
@@ -287,6 +294,46 @@ TEST(VoxelMapNormals, ThreadCountDoesNotChangeTheResult) {
   const auto two = build(2);
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(std::memcmp(&one[i], &two[i], sizeof(MapPoint)), 0) << i;
+}
+
+TEST(VoxelMapNormals, LazyNormalsWaitForAnUpdateOfTheListedPoints) {
+  VoxelMap map;  // lazy_normals by default
+  const InsertStats stats = map.insert(tiltedPlane(0.0F), 0);
+  EXPECT_EQ(stats.normals_recomputed, 0U);
+  EXPECT_EQ(map.normalsComputed(), 0U);
+  const int picked[] = {40, -1, 40, 300, static_cast<int>(map.size()) + 5};
+  EXPECT_EQ(map.updateNormals(picked, 5), 2U);  // each stale point once; negative and unknown ones skipped
+  EXPECT_EQ(map.updateNormals(picked, 5), 0U);  // current until the next mutation
+  const Eigen::Vector3d axis(-0.3, 0.2, 1.0);
+  for (const int i : {40, 300}) EXPECT_LT(angleTo(map.points()[static_cast<std::size_t>(i)], axis), 1e-4) << i;
+  EXPECT_EQ(map.points()[41].planarity, 0.0F);  // not asked for: no estimate yet
+  EXPECT_EQ(map.updateAllNormals(), map.size() - 2);
+  for (const MapPoint& m : map.points()) EXPECT_LT(angleTo(m, axis), 1e-4);
+}
+
+TEST(VoxelMapNormals, LazyNormalsOnceUpdatedEqualEagerOnes) {
+  // With a refresh after every change an eager map's normals are the current neighbourhoods' PCAs, and so
+  // are a lazy map's once updated, whatever was updated in between (here: every third point each frame).
+  VoxelMapConfig lazy_config = refreshEveryChange();
+  lazy_config.lazy_normals = true;
+  VoxelMapConfig eager_config = refreshEveryChange();
+  eager_config.lazy_normals = false;
+  VoxelMap lazy(lazy_config);
+  VoxelMap eager(eager_config);
+  for (std::uint32_t f = 0; f < 6; ++f) {
+    for (VoxelMap* map : {&lazy, &eager}) {
+      map->insert(structuredScene(f, static_cast<float>(f)), f);
+      map->removeFarFrom(Eigen::Vector3d(f, 0.0, 0.0));
+    }
+    std::vector<int> some;
+    for (std::size_t i = f % 3; i < lazy.size(); i += 3) some.push_back(static_cast<int>(i));
+    lazy.updateNormals(some.data(), some.size());
+  }
+  EXPECT_LT(lazy.normalsComputed(), eager.normalsComputed());
+  const auto a = lazy.exportCloud();
+  const auto b = eager.exportCloud();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(std::memcmp(&a[i], &b[i], sizeof(MapPoint)), 0) << i;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ VoxelMap::~VoxelMap() = default;
 VoxelKey VoxelMap::keyOf(const Eigen::Vector3f& p) const { return voxelOf(p.x(), p.y(), p.z(), inverse_voxel_size_); }
 
 InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame) {
+  refreshEstimatedBounds();
   InsertStats stats;
   const auto reobservation = static_cast<float>(config_.reobservation_radius);
   const auto spacing_sq = static_cast<float>(config_.min_spacing * config_.min_spacing);
@@ -46,7 +47,7 @@ InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std
     addPoint(p, position, voxel, frame);
     ++stats.added;
   }
-  stats.normals_recomputed = recomputeDirtyNormals();
+  stats.normals_recomputed = updateEagerly();
   ++revision_;
   return stats;
 }
@@ -90,12 +91,6 @@ void VoxelMap::reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t 
   ++stats.reobserved;
 }
 
-void VoxelMap::markDirty(std::uint32_t index) {
-  if (is_dirty_[index] != 0) return;
-  is_dirty_[index] = 1;
-  dirty_.push_back(index);
-}
-
 void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
   const auto radius_sq = static_cast<float>(config_.normal_radius * config_.normal_radius);
   const std::size_t refresh = config_.normal_refresh_changes;
@@ -128,12 +123,13 @@ void VoxelMap::clear() {
   cloud_->clear();
   state_.clear();
   voxels_.clear();
-  dirty_.clear();
   is_dirty_.clear();
+  estimated_.clear();
   ++revision_;
 }
 
 VoxelMap::Cloud VoxelMap::exportCloud() const {
+  updateAllNormals();
   std::vector<const Voxels::Item*> ordered;
   ordered.reserve(voxels_.size());
   for (const auto& item : voxels_) ordered.push_back(&item);

@@ -30,6 +30,8 @@ const KeyTable<VoxelMapConfig>& VoxelMapConfig::table() {
     t.number("normal_refresh_changes", &C::normal_refresh_changes, 1, 200,
              "a point with a normal is re-estimated once this many neighbours changed since its last estimate")
         .relation(Relation::at_most, "normal_neighbours");
+    t.flag("lazy_normals", &C::lazy_normals,
+           "normals are estimated when a correspondence first needs them, not by every insert (false: at once)");
     return t;
   }();
   return keys;

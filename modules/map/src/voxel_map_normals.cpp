@@ -46,43 +46,83 @@ Eigen::Vector3d orient(Eigen::Vector3d n) {
 
 }  // namespace
 
-std::size_t VoxelMap::recomputeDirtyNormals() {
-  // Spatial (Morton) order: consecutive estimates then share voxels in cache, which matters more than
-  // arithmetic here. The order does not change any result.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
-  order.reserve(dirty_.size());
-  for (const std::uint32_t index : dirty_)
-    order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
-  std::sort(order.begin(), order.end());
-  for (std::size_t i = 0; i < order.size(); ++i) dirty_[i] = order[i].second;
-  // Each estimate reads positions and writes only its own point, so any split gives the same result.
-  // Plain threads over contiguous chunks: a join sleeps, whereas OpenMP's spinning barrier doubled the
-  // wall time on a loaded machine (see docs/performance.md, Registration).
-  const auto work = [this](std::size_t begin, std::size_t end) {
-    std::vector<Candidate> scratch;
-    const auto position_of = [this, begin](std::size_t j) { return (*cloud_)[dirty_[begin + j]].getVector3fMap(); };
-    for (std::size_t i = begin; i < end; ++i) {
-      prefetchAhead(i - begin, end - begin, position_of);
-      estimateNormal(dirty_[i], scratch);
-      is_dirty_[dirty_[i]] = 0;
-    }
-  };
-  const std::size_t chunks = dirty_.size() >= 1024 ? threads_ : 1;
-  const std::size_t per_chunk = (dirty_.size() + chunks - 1) / chunks;
-  std::vector<std::thread> helpers;
-  for (std::size_t c = 1; c < chunks; ++c) {
-    helpers.emplace_back(work, std::min(dirty_.size(), c * per_chunk), std::min(dirty_.size(), (c + 1) * per_chunk));
+std::size_t VoxelMap::updateNormals(const int* indices, std::size_t count) const {
+  const std::lock_guard<std::mutex> lock(normals_mutex_);
+  std::vector<std::uint32_t> stale;
+  for (std::size_t i = 0; i < count; ++i) {
+    const int index = indices[i];
+    if (index < 0 || static_cast<std::size_t>(index) >= is_dirty_.size() || is_dirty_[index] == 0) continue;
+    is_dirty_[index] = 0;  // also makes a repeated index count once
+    stale.push_back(static_cast<std::uint32_t>(index));
   }
-  work(0, std::min(dirty_.size(), per_chunk));
-  for (auto& t : helpers) t.join();
-  for (const std::uint32_t index : dirty_) refreshVoxelBound((*cloud_)[index].getVector3fMap());
-  const std::size_t count = dirty_.size();
-  normals_computed_ += count;
-  dirty_.clear();
+  return estimateNormals(stale);
+}
+
+std::size_t VoxelMap::updateAllNormals() const {
+  const std::lock_guard<std::mutex> lock(normals_mutex_);
+  std::vector<std::uint32_t> stale;
+  for (std::size_t i = 0; i < is_dirty_.size(); ++i) {
+    if (is_dirty_[i] == 0) continue;
+    is_dirty_[i] = 0;
+    stale.push_back(static_cast<std::uint32_t>(i));
+  }
+  return estimateNormals(stale);
+}
+
+std::uint64_t VoxelMap::normalsComputed() const {
+  const std::lock_guard<std::mutex> lock(normals_mutex_);
+  return normals_computed_;
+}
+
+std::size_t VoxelMap::updateEagerly() {
+  if (config_.lazy_normals) return 0;
+  const std::size_t count = updateAllNormals();
+  refreshEstimatedBounds();
   return count;
 }
 
-void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch) {
+void VoxelMap::refreshEstimatedBounds() {
+  const std::lock_guard<std::mutex> lock(normals_mutex_);
+  for (const std::uint32_t index : estimated_) refreshVoxelBound((*cloud_)[index].getVector3fMap());
+  estimated_.clear();
+}
+
+std::size_t VoxelMap::estimateNormals(std::vector<std::uint32_t>& indices) const {
+  // Spatial (Morton) order: consecutive estimates then share voxels in cache, which matters more than
+  // arithmetic here. The order does not change any result.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+  order.reserve(indices.size());
+  for (const std::uint32_t index : indices)
+    order.emplace_back(mortonCode(keyOf((*cloud_)[index].getVector3fMap())), index);
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size(); ++i) indices[i] = order[i].second;
+  // Each estimate reads positions and writes only its own point, so any split gives the same result.
+  // Plain threads over contiguous chunks: a join sleeps, whereas OpenMP's spinning barrier doubled the
+  // wall time on a loaded machine (see docs/performance.md, Registration).
+  const auto work = [this, &indices](std::size_t begin, std::size_t end) {
+    std::vector<Candidate> scratch;
+    const auto position_of = [this, &indices, begin](std::size_t j) {
+      return (*cloud_)[indices[begin + j]].getVector3fMap();
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      prefetchAhead(i - begin, end - begin, position_of);
+      estimateNormal(indices[i], scratch);
+    }
+  };
+  const std::size_t chunks = indices.size() >= 1024 ? threads_ : 1;
+  const std::size_t per_chunk = (indices.size() + chunks - 1) / chunks;
+  std::vector<std::thread> helpers;
+  for (std::size_t c = 1; c < chunks; ++c) {
+    helpers.emplace_back(work, std::min(indices.size(), c * per_chunk), std::min(indices.size(), (c + 1) * per_chunk));
+  }
+  work(0, std::min(indices.size(), per_chunk));
+  for (auto& t : helpers) t.join();
+  estimated_.insert(estimated_.end(), indices.begin(), indices.end());
+  normals_computed_ += indices.size();
+  return indices.size();
+}
+
+void VoxelMap::estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch) const {
   MapPoint& m = (*cloud_)[index];
   const Eigen::Vector3f p(m.x, m.y, m.z);
   const std::size_t k = config_.normal_neighbours;

@@ -27,6 +27,7 @@ void boxDistances(const VoxelKey& k, float voxel_size, const Eigen::Vector3f& c,
 std::size_t VoxelMap::removeFarFrom(const Eigen::Vector3d& center) {
   const Eigen::Vector3f c = center.cast<float>();
   if (!c.allFinite()) return 0;
+  refreshEstimatedBounds();
   std::vector<std::uint32_t> removed = detachFarPoints(c, static_cast<float>(config_.max_radius));
   if (removed.empty()) return 0;
   // The remaining points that had a removed point among their neighbours need a new normal.
@@ -36,7 +37,7 @@ std::size_t VoxelMap::removeFarFrom(const Eigen::Vector3d& center) {
   }
   std::sort(removed.begin(), removed.end());
   compact(removed);
-  recomputeDirtyNormals();
+  updateEagerly();
   ++revision_;
   return removed.size();
 }
@@ -88,10 +89,6 @@ void VoxelMap::compact(const std::vector<std::uint32_t>& sorted_removed) {
   cloud_->resize(kept);
   state_.resize(kept);
   is_dirty_.resize(kept);
-  dirty_.clear();
-  for (std::size_t i = 0; i < kept; ++i) {
-    if (is_dirty_[i] != 0) dirty_.push_back(static_cast<std::uint32_t>(i));
-  }
 }
 
 void VoxelMap::movePoint(std::uint32_t from, std::uint32_t to) {

@@ -93,6 +93,7 @@ std::shared_ptr<const VoxelMap::KdTree> VoxelMap::kdtree() const {
   const std::lock_guard<std::mutex> lock(kdtree_mutex_);
   if (cloud_->empty()) return nullptr;
   if (kdtree_ && kdtree_revision_ == revision_) return kdtree_;
+  updateAllNormals();  // PCL components that want a tree read the normals of any point
   auto snapshot = std::make_shared<Cloud>(*cloud_);
   auto tree = std::make_shared<KdTree>();
   tree->setInputCloud(snapshot);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -55,11 +56,20 @@ struct PairSystem {
 PairSystem buildSystem(const map::VoxelMap& key, double key_offset, const Cloud& source, std::size_t stride,
                        const Eigen::Isometry3d& transform, double correction, double max_distance) {
   PairSystem s;
-  const auto& points = key.points();
+  std::vector<Eigen::Vector3d> moved_points;
+  std::vector<int> nearest;
   for (std::size_t i = 0; i < source.size(); i += stride) {
     const Eigen::Vector3d p(source[i].x, source[i].y, source[i].z);
-    const Eigen::Vector3d moved = transform * (p + correction * elevationDerivative(p));
-    const int index = key.nearest(moved.cast<float>(), static_cast<float>(max_distance), nullptr);
+    moved_points.push_back(transform * (p + correction * elevationDerivative(p)));
+    nearest.push_back(key.nearest(moved_points.back().cast<float>(), static_cast<float>(max_distance), nullptr));
+  }
+  key.updateNormals(nearest.data(), nearest.size());  // a lazy map estimates only the normals read below
+  const auto& points = key.points();
+  for (std::size_t m = 0; m < nearest.size(); ++m) {
+    const std::size_t i = m * stride;
+    const Eigen::Vector3d p(source[i].x, source[i].y, source[i].z);
+    const Eigen::Vector3d& moved = moved_points[m];
+    const int index = nearest[m];
     if (index < 0) continue;
     const MapPoint& k = points[static_cast<std::size_t>(index)];
     if (!(k.planarity >= kMinPlanarity)) continue;

@@ -135,6 +135,8 @@ bool MapCorrespondenceEstimation<PointSource>::matchPoints(const Vector3fVector&
   std::vector<float> sq;
   const auto max_dist = static_cast<float>(std::min(max_distance, 1e18));
   queryAll(queries, max_dist, match, sq);
+  // A map estimates normals on demand: the matched points' normals are the ones the caller reads.
+  if (map_) map_->updateNormals(match.data(), match.size());
   correspondences.reserve(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i)
     if (match[i] >= 0) correspondences.emplace_back(static_cast<int>(i), match[i], sq[i]);

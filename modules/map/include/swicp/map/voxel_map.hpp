@@ -7,8 +7,14 @@
 // numbers behind that choice are in docs/performance.md ("VoxelMap"). A PCL KD-tree over the same
 // points is available on demand for PCL components that insist on one.
 //
+// Normals are a cache: with config().lazy_normals (the default) a point whose neighbourhood changed
+// keeps its old normal (or none) until updateNormals() or updateAllNormals() estimates it; the result
+// is the same whichever call does it, since an estimate reads only the current positions.
+//
 // Thread safety: every const member may be called from many threads at once, as long as no thread
-// mutates the map (insert, removeFarFrom, clear) at the same time.
+// mutates the map (insert, removeFarFrom, clear) at the same time. The two normal updates are const
+// and serialised; a thread reads current normals only of points it has updated itself (a point stays
+// current until the next mutation, so no other update writes it meanwhile).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -34,7 +40,7 @@ struct InsertStats {
   std::size_t rejected_spacing = 0;    // scan points within min_spacing of a map point
   std::size_t rejected_full = 0;       // scan points whose voxel was full
   std::size_t rejected_invalid = 0;    // non-finite scan points, or beyond ±kMaxCoordinate
-  std::size_t normals_recomputed = 0;  // points whose normal was re-estimated
+  std::size_t normals_recomputed = 0;  // points whose normal was re-estimated (0 with lazy_normals)
 };
 
 class VoxelMap {
@@ -75,7 +81,8 @@ class VoxelMap {
   [[nodiscard]] bool empty() const { return cloud_->empty(); }
   [[nodiscard]] std::size_t voxelCount() const { return voxels_.size(); }
 
-  /// The live points. References and indices are invalidated by the next mutation.
+  /// The live points. References and indices are invalidated by the next mutation. With lazy_normals,
+  /// only the normals of points passed to updateNormals() (or after updateAllNormals()) are current.
   [[nodiscard]] const Cloud& points() const { return *cloud_; }
   /// The same live cloud as a PCL shared pointer (e.g. for setInputTarget); its contents follow the map.
   [[nodiscard]] Cloud::ConstPtr cloudPtr() const { return cloud_; }
@@ -92,12 +99,19 @@ class VoxelMap {
   void nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
                     float* sq_dists) const;
 
-  /// A KD-tree over a snapshot of points() (same indices), built on first use after each mutation;
+  /// Estimates the normals of the listed points (indices into points(); negative ones are skipped) whose
+  /// neighbourhood changed since their last estimate. Returns how many were estimated.
+  std::size_t updateNormals(const int* indices, std::size_t count) const;
+  /// The same for every point: afterwards points() carries the normals an eager map would have.
+  std::size_t updateAllNormals() const;
+
+  /// A KD-tree over a snapshot of points() (same indices, current normals), built on first use after each mutation;
   /// thread-safe; nullptr while the map is empty. A rebuild costs more than a voxel query ever saves
   /// (docs/performance.md, VoxelMap): prefer nearest().
   [[nodiscard]] std::shared_ptr<const KdTree> kdtree() const;
 
-  /// The map sorted by voxel (x, y, z), then insertion order within a voxel: equal for equal inserts.
+  /// The map sorted by voxel (x, y, z), then insertion order within a voxel: equal for equal inserts
+  /// (normals updated first).
   [[nodiscard]] Cloud exportCloud() const;
 
   /// Fused label evidence of points()[index] (label and probability are also in the MapPoint).
@@ -108,7 +122,7 @@ class VoxelMap {
 
   /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are
   /// recomputed.
-  [[nodiscard]] std::uint64_t normalsComputed() const { return normals_computed_; }
+  [[nodiscard]] std::uint64_t normalsComputed() const;
   /// Incremented by every mutation; lets callers cache things derived from the map.
   [[nodiscard]] std::uint64_t revision() const { return revision_; }
 
@@ -160,11 +174,16 @@ class VoxelMap {
   void nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, std::vector<Candidate>& out) const;
   void addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Voxel& voxel, std::uint32_t frame);
   void reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t frame, InsertStats& stats);
-  void markDirty(std::uint32_t index);
+  void markDirty(std::uint32_t index) { is_dirty_[index] = 1; }
   void markNeighbourhoodChanged(const Eigen::Vector3f& changed_point);
   void refreshVoxelBound(const Eigen::Vector3f& point_in_voxel);
-  std::size_t recomputeDirtyNormals();
-  void estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch);
+  /// Before a mutation: the voxel bounds of the points estimated since the last one (see estimated_).
+  void refreshEstimatedBounds();
+  /// After a mutation of an eager map: every changed point's normal, and its voxel bound.
+  std::size_t updateEagerly();
+  /// Estimates the listed points (already taken off is_dirty_); caller holds normals_mutex_.
+  std::size_t estimateNormals(std::vector<std::uint32_t>& indices) const;
+  void estimateNormal(std::uint32_t index, std::vector<Candidate>& scratch) const;
   std::vector<std::uint32_t> detachFarPoints(const Eigen::Vector3f& center, float radius);
   void compact(const std::vector<std::uint32_t>& sorted_removed);
   void movePoint(std::uint32_t from, std::uint32_t to);
@@ -172,14 +191,19 @@ class VoxelMap {
   VoxelMapConfig config_;
   float inverse_voxel_size_ = 1.0F;
   Cloud::Ptr cloud_;
-  std::vector<PointState> state_;
   Voxels voxels_;
-  std::vector<std::uint32_t> dirty_;
-  std::vector<std::uint8_t> is_dirty_;
-  std::uint64_t normals_computed_ = 0;
   std::uint64_t revision_ = 0;
-  std::vector<Candidate> scratch_;
   std::size_t threads_ = 1;
+
+  // The normal cache, which the const updates fill (under normals_mutex_).
+  mutable std::mutex normals_mutex_;
+  mutable std::vector<PointState> state_;
+  /// 1 = the point's neighbourhood changed since its normal was estimated (it needs a new estimate).
+  mutable std::vector<std::uint8_t> is_dirty_;
+  /// Points estimated since the last mutation: their neighbourhood_sq moved, so their voxels' bounds are
+  /// refreshed before the next mutation reads them (an update cannot write the voxels: they are not its).
+  mutable std::vector<std::uint32_t> estimated_;
+  mutable std::uint64_t normals_computed_ = 0;
 
   mutable std::mutex kdtree_mutex_;
   mutable std::shared_ptr<const KdTree> kdtree_;

@@ -37,6 +37,12 @@ struct VoxelMapConfig {
   /// normal is re-estimated after every change. Bounds the staleness of a normal while skipping most of
   /// the PCAs a dense, steadily re-observed map would otherwise repeat every frame (docs/performance.md).
   std::size_t normal_refresh_changes = 3;
+  /// Normals are estimated when something first needs them (VoxelMap::updateNormals, which the
+  /// correspondence search calls for the points it matched) rather than by every insert: most points
+  /// whose neighbourhood changed are never matched before it changes again (docs/performance.md).
+  /// false: every insert and removal re-estimates the changed points at once, so points() always
+  /// carries current normals.
+  bool lazy_normals = true;
 
   /// Throws swicp::Error "map.<key> = <value> ..." for the first value out of its range.
   void validate() const;

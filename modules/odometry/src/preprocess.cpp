@@ -61,10 +61,18 @@ Cloud firstPerVoxel(const Cloud& scan, double voxel_size, Keep&& keep) {
   out.reserve(scan.size() / 8 + 1);
   map::VoxelTable<std::uint8_t> occupied;
   const double inv = 1.0 / voxel_size;
+  // A scan's neighbouring returns mostly share a voxel: one in the voxel of the previous accepted point
+  // is known to be a repeat without a hash lookup.
+  map::VoxelKey previous{};
+  bool has_previous = false;
   for (const auto& p : scan) {
     if (!isFinite(p) || !keep(p)) continue;
+    const map::VoxelKey key = keyOf(p, inv);
+    if (has_previous && key == previous) continue;
+    previous = key;
+    has_previous = true;
     const std::size_t before = occupied.size();
-    (void)occupied[keyOf(p, inv)];
+    (void)occupied[key];
     if (occupied.size() != before) out.push_back(p);
   }
   finish(out);

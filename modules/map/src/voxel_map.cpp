@@ -73,8 +73,7 @@ void VoxelMap::addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Vox
   state_.push_back(state);
   is_dirty_.push_back(0);
   voxel.entries.push_back({m.x, m.y, m.z, index});
-  voxel.max_neighbourhood_sq = std::max(voxel.max_neighbourhood_sq, state.neighbourhood_sq);
-  markDirty(index);
+  markDirty(index);  // due for an estimate, so not in the voxel's bound (see markNeighbourhoodChanged)
 }
 
 void VoxelMap::reobserve(std::uint32_t index, const ScanPoint& p, std::uint32_t frame, InsertStats& stats) {
@@ -98,6 +97,9 @@ void VoxelMap::markNeighbourhoodChanged(const Eigen::Vector3f& changed_point) {
                         [&](const Voxel& voxel, float gap_sq) {
                           if (gap_sq > voxel.max_neighbourhood_sq) return;
                           for (const Entry& e : voxel.entries) {
+                            // A point already due for an estimate gains nothing from counting more
+                            // changes (the estimate resets the count). A lazy map holds many such points.
+                            if (is_dirty_[e.index] != 0) continue;
                             const float d = (Eigen::Vector3f(e.x, e.y, e.z) - changed_point).squaredNorm();
                             // A point's k nearest change only if the new (or removed) point is not
                             // beyond its farthest one.
@@ -115,6 +117,7 @@ void VoxelMap::refreshVoxelBound(const Eigen::Vector3f& point_in_voxel) {
   Voxel& voxel = voxels_.at(keyOf(point_in_voxel));
   voxel.max_neighbourhood_sq = 0.0F;
   for (const Entry& e : voxel.entries) {
+    if (is_dirty_[e.index] != 0) continue;  // skipped by markNeighbourhoodChanged anyway
     voxel.max_neighbourhood_sq = std::max(voxel.max_neighbourhood_sq, state_[e.index].neighbourhood_sq);
   }
 }

@@ -117,7 +117,8 @@ class VoxelMap {
   /// Fused label evidence of points()[index] (label and probability are also in the MapPoint).
   [[nodiscard]] const LabelEvidence& labelEvidence(std::size_t index) const { return state_[index].labels; }
 
-  /// Neighbourhood changes points()[index] has seen since its normal was last estimated.
+  /// Neighbourhood changes points()[index] has seen since its normal was last estimated, counted until
+  /// the point is due for a new estimate.
   [[nodiscard]] std::size_t pendingChanges(std::size_t index) const { return state_[index].changes; }
 
   /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are
@@ -134,7 +135,8 @@ class VoxelMap {
   };
   struct Voxel {
     std::vector<Entry> entries;
-    /// Upper bound of the entries' neighbourhood_sq: lets a change skip voxels it cannot affect.
+    /// Upper bound of the neighbourhood_sq of its entries that are not due for an estimate: lets a change
+    /// skip voxels it cannot affect.
     float max_neighbourhood_sq = 0.0F;
   };
   /// Per-point data that the MapPoint has no room for.

@@ -27,8 +27,9 @@ def odometry_command(plan, job, sequence_dir, out):
     return command
 
 
-def run_job(sweep, job):
-    """Runs the job unless it is done; returns 0 on success. Failures leave the log and failed.json."""
+def run_job(sweep, job, jobs):
+    """Runs the job (one of the plan's `jobs`) unless it is done; returns 0 on success. Failures leave the
+    log and failed.json."""
     if layout.job_state(sweep, job) == "done":
         return 0
     plan = layout.load_plan(sweep)
@@ -49,8 +50,7 @@ def run_job(sweep, job):
             return EXIT_FAILED_JOBS
     write_json_atomic(layout.done_marker(sweep, job["id"]),
                       {"fingerprint": layout.job_fingerprint(job), "seconds": time.time() - started})
-    simcache.drop_scans_when_unused(sweep, plan, job, layout.load_jobs(sweep),
-                                    lambda other: layout.job_state(sweep, other) == "done")
+    simcache.drop_scans_when_unused(sweep, plan, job, jobs, lambda other: layout.job_state(sweep, other) == "done")
     return 0
 
 
@@ -73,5 +73,5 @@ def _run_steps(sweep, plan, job, log):
 
 def command_run_job(args):
     sweep = os.path.abspath(args.sweep)
-    job = find_job(layout.load_jobs(sweep), args.job)
-    return run_job(sweep, job)
+    jobs = layout.load_jobs(sweep)
+    return run_job(sweep, find_job(jobs, args.job), jobs)

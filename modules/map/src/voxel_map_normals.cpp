@@ -6,7 +6,9 @@
 // Too few neighbours, or no distinct plane (planarity below kMinPlanarity), give normal 0, planarity 0.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <thread>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -44,28 +46,32 @@ Eigen::Vector3d orient(Eigen::Vector3d n) {
   return n[axis] < 0.0 ? Eigen::Vector3d(-n) : n;
 }
 
+/// The dirty points among index_at(0 .. count-1) (out-of-range indices skipped), taken off `is_dirty`;
+/// clearing the flag as a point is taken also makes a repeated index count once.
+template <typename IndexAt>
+std::vector<std::uint32_t> takeStale(std::vector<std::uint8_t>& is_dirty, std::size_t count, IndexAt index_at) {
+  std::vector<std::uint32_t> stale;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::int64_t index = index_at(i);
+    if (index < 0 || static_cast<std::size_t>(index) >= is_dirty.size() || is_dirty[index] == 0) continue;
+    is_dirty[index] = 0;
+    stale.push_back(static_cast<std::uint32_t>(index));
+  }
+  return stale;
+}
+
 }  // namespace
 
 std::size_t VoxelMap::updateNormals(const int* indices, std::size_t count) const {
   const std::lock_guard<std::mutex> lock(normals_mutex_);
-  std::vector<std::uint32_t> stale;
-  for (std::size_t i = 0; i < count; ++i) {
-    const int index = indices[i];
-    if (index < 0 || static_cast<std::size_t>(index) >= is_dirty_.size() || is_dirty_[index] == 0) continue;
-    is_dirty_[index] = 0;  // also makes a repeated index count once
-    stale.push_back(static_cast<std::uint32_t>(index));
-  }
+  std::vector<std::uint32_t> stale = takeStale(is_dirty_, count, [indices](std::size_t i) { return indices[i]; });
   return estimateNormals(stale);
 }
 
 std::size_t VoxelMap::updateAllNormals() const {
   const std::lock_guard<std::mutex> lock(normals_mutex_);
-  std::vector<std::uint32_t> stale;
-  for (std::size_t i = 0; i < is_dirty_.size(); ++i) {
-    if (is_dirty_[i] == 0) continue;
-    is_dirty_[i] = 0;
-    stale.push_back(static_cast<std::uint32_t>(i));
-  }
+  std::vector<std::uint32_t> stale =
+      takeStale(is_dirty_, is_dirty_.size(), [](std::size_t i) { return static_cast<std::int64_t>(i); });
   return estimateNormals(stale);
 }
 

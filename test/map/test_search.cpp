@@ -136,5 +136,80 @@ TEST(VoxelMapSearch, ConcurrentQueriesMatchSerial) {
   EXPECT_EQ(parallel, serial);
 }
 
+/// The cached batch against the plain one, bit for bit, on the same queries.
+void expectCachedEqualsPlain(const VoxelMap& map, const Queries& queries, float max_dist, VoxelMap::QueryCache& cache,
+                             const char* what) {
+  std::vector<int> plain(queries.size());
+  std::vector<float> plain_sq(queries.size(), -1.0F);
+  std::vector<int> cached(queries.size(), -2);
+  std::vector<float> cached_sq(queries.size(), -1.0F);
+  map.nearestBatch(queries.data(), queries.size(), max_dist, plain.data(), plain_sq.data());
+  map.nearestBatch(queries.data(), queries.size(), max_dist, cached.data(), cached_sq.data(), cache);
+  ASSERT_EQ(cached, plain) << what;
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    ASSERT_EQ(cached_sq[i], plain_sq[i]) << what << ", query " << i;  // untouched where none: both -1
+}
+
+Queries moved(const Queries& queries, float step, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-step, step);
+  Queries out = queries;
+  for (auto& q : out) q += Eigen::Vector3f(u(rng), u(rng), u(rng));
+  return out;
+}
+
+// ICP's pattern: the same queries moved a little, then a lot, then a map change, then another map.
+TEST(VoxelMapSearch, CachedBatchEqualsThePlainOneThroughMovesAndMapChanges) {
+  VoxelMapConfig c;
+  c.min_spacing = 0.05;
+  VoxelMap map(c);
+  map.insert(test::randomCloud(6000, 8.0F, 21), 0);
+  VoxelMap::QueryCache cache;
+  Queries queries = randomQueries(3000, 9.0F, 22);
+  queries[7] = Eigen::Vector3f(std::nanf(""), 0.0F, 0.0F);  // never found, never poisons the cache
+  queries[8] = Eigen::Vector3f(5e6F, 0.0F, 0.0F);           // beyond what a map can hold
+  for (int step = 0; step < 6; ++step) {
+    queries = moved(queries, step < 4 ? 0.01F : 0.3F, 30 + static_cast<std::uint32_t>(step));
+    expectCachedEqualsPlain(map, queries, 0.4F, cache, "moved");
+  }
+  expectCachedEqualsPlain(map, queries, 0.2F, cache, "a smaller distance");
+  expectCachedEqualsPlain(map, queries, 0.6F, cache, "a larger distance");
+  expectCachedEqualsPlain(map, queries, 5.0F, cache, "a distance too large to cache");
+  // Points added right at some queries: the cache gathered before must not hide them.
+  test::Scan at_queries;
+  for (std::size_t i = 0; i < queries.size(); i += 10)
+    if (queries[i].allFinite() && queries[i].norm() < 1e3F)
+      at_queries.push_back(ScanPoint(queries[i].x(), queries[i].y(), queries[i].z()));
+  map.insert(at_queries, 1);
+  expectCachedEqualsPlain(map, queries, 0.4F, cache, "after an insert");
+  VoxelMapConfig cropping = c;
+  cropping.max_radius = 20.0;
+  VoxelMap cropped(cropping);
+  cropped.insert(test::randomCloud(6000, 8.0F, 21), 0);
+  expectCachedEqualsPlain(cropped, queries, 0.4F, cache, "a cropping map");
+  cropped.removeFarFrom(Eigen::Vector3d(25.0, 0.0, 0.0));  // keeps the points beyond x = 5 m
+  expectCachedEqualsPlain(cropped, queries, 0.4F, cache, "after a crop");
+  map.clear();
+  map.insert(test::randomCloud(6000, 8.0F, 23), 2);
+  expectCachedEqualsPlain(map, queries, 0.4F, cache, "after clear and refill");
+  // A grid queried at its cell centres: every answer is a tie of eight points at one distance.
+  VoxelMap grid(c);
+  test::Scan lattice;
+  Queries centres;
+  for (int x = 0; x < 12; ++x)
+    for (int y = 0; y < 12; ++y)
+      for (int z = 0; z < 4; ++z) {
+        lattice.push_back(ScanPoint(0.25F * x, 0.25F * y, 0.25F * z));
+        centres.emplace_back(0.25F * x + 0.125F, 0.25F * y + 0.125F, 0.25F * z + 0.125F);
+      }
+  grid.insert(lattice, 0);
+  VoxelMap::QueryCache grid_cache;
+  for (int step = 0; step < 3; ++step) expectCachedEqualsPlain(grid, centres, 0.3F, grid_cache, "grid ties");
+  VoxelMap other(c);
+  other.insert(test::randomCloud(6000, 8.0F, 24), 0);
+  expectCachedEqualsPlain(other, queries, 0.4F, cache, "another map");
+  EXPECT_NE(other.revision(), map.revision());
+}
+
 }  // namespace
 }  // namespace swicp::map

@@ -10,6 +10,7 @@ namespace swicp::map {
 VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config), cloud_(new Cloud) {
   config_.validate();
   inverse_voxel_size_ = static_cast<float>(1.0 / config_.voxel_size);
+  bumpRevision();
 }
 
 VoxelMap::~VoxelMap() = default;
@@ -17,6 +18,7 @@ VoxelMap::~VoxelMap() = default;
 VoxelKey VoxelMap::keyOf(const Eigen::Vector3f& p) const { return voxelOf(p.x(), p.y(), p.z(), inverse_voxel_size_); }
 
 InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std::uint32_t frame) {
+  bumpRevision();  // first, so that even a mutation cut short by an exception is a new state
   refreshEstimatedBounds();
   InsertStats stats;
   const auto reobservation = static_cast<float>(config_.reobservation_radius);
@@ -48,7 +50,6 @@ InsertStats VoxelMap::insert(const pcl::PointCloud<ScanPoint>& world_points, std
     ++stats.added;
   }
   stats.normals_recomputed = updateEagerly();
-  ++revision_;
   return stats;
 }
 
@@ -123,12 +124,12 @@ void VoxelMap::refreshVoxelBound(const Eigen::Vector3f& point_in_voxel) {
 }
 
 void VoxelMap::clear() {
+  bumpRevision();
   cloud_->clear();
   state_.clear();
   voxels_.clear();
   is_dirty_.clear();
   estimated_.clear();
-  ++revision_;
 }
 
 VoxelMap::Cloud VoxelMap::exportCloud() const {

@@ -27,6 +27,7 @@ void boxDistances(const VoxelKey& k, float voxel_size, const Eigen::Vector3f& c,
 std::size_t VoxelMap::removeFarFrom(const Eigen::Vector3d& center) {
   const Eigen::Vector3f c = center.cast<float>();
   if (!c.allFinite()) return 0;
+  bumpRevision();  // first, as in insert()
   refreshEstimatedBounds();
   std::vector<std::uint32_t> removed = detachFarPoints(c, static_cast<float>(config_.max_radius));
   if (removed.empty()) return 0;
@@ -38,7 +39,6 @@ std::size_t VoxelMap::removeFarFrom(const Eigen::Vector3d& center) {
   std::sort(removed.begin(), removed.end());
   compact(removed);
   updateEagerly();
-  ++revision_;
   return removed.size();
 }
 

@@ -1,7 +1,9 @@
 // Neighbour queries over the voxel hash (see voxel_walk.hpp for why they are exact and cheap).
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <limits>
 
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -18,25 +20,125 @@ int VoxelMap::nearest(const Eigen::Vector3f& q, float max_dist, float* sq_dist) 
   return nearestWithin(q, max_dist * max_dist, sq_dist);
 }
 
+namespace {
+
+// One process-wide counter, so that no two map states, of one map or of two, share a revision.
+std::atomic<std::uint64_t> g_last_revision{0};
+
+// The query cache keeps, per query, the map points a move of up to kGatherSlack x max_dist could make
+// its nearest: ICP's later iterations move a scan by millimetres to centimetres; the first iteration
+// after a poor prediction may move it more, and then the second gathers anew.
+constexpr float kGatherSlack = 0.25F;
+constexpr std::size_t kMissShare = 4;   // gather anew when more than 1 / kMissShare of the queries are not covered
+constexpr float kRadiusMargin = 1e-4F;  // covers the float rounding of the gathering test
+
+/// The squared distance of a map entry to q, formed alike on every path so that the paths agree bit for bit.
+template <typename EntryT>
+float squaredDistance(const EntryT& e, const Eigen::Vector3f& q) {
+  const float dx = e.x - q.x();
+  const float dy = e.y - q.y();
+  const float dz = e.z - q.z();
+  return dx * dx + dy * dy + dz * dz;
+}
+
+/// Keeps the lexicographically smallest (distance, index) seen, whatever the visiting order.
+inline void keepNearer(float d, int index, float& best_sq, int& best) {
+  if (d < best_sq || (d == best_sq && (best < 0 || index < best))) {
+    best_sq = d;
+    best = index;
+  }
+}
+
+}  // namespace
+
+void VoxelMap::bumpRevision() { revision_ = g_last_revision.fetch_add(1) + 1; }
+
 int VoxelMap::nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_dist) const {
   float best_sq = max_sq;
   int best = -1;
   detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, q, &best_sq,
                         [&](const Voxel& voxel, float /*gap_sq*/) {
-                          for (const Entry& e : voxel.entries) {
-                            const float dx = e.x - q.x();
-                            const float dy = e.y - q.y();
-                            const float dz = e.z - q.z();
-                            const float d = dx * dx + dy * dy + dz * dz;
-                            const int index = static_cast<int>(e.index);
-                            if (d < best_sq || (d == best_sq && (best < 0 || index < best))) {
-                              best_sq = d;
-                              best = index;
-                            }
-                          }
+                          for (const Entry& e : voxel.entries)
+                            keepNearer(squaredDistance(e, q), static_cast<int>(e.index), best_sq, best);
                         });
   if (best >= 0 && sq_dist != nullptr) *sq_dist = best_sq;
   return best;
+}
+
+bool VoxelMap::covered(const QueryCache& cache, std::size_t i, const Eigen::Vector3f& q, float max_dist) {
+  // The point nearest to the centre was gathered; moved by m, the query's nearest lies within
+  // min(nearest + m, max_dist) of it, so within that + m of the centre. A non-finite centre (a query
+  // that was not gathered) or query fails the comparison.
+  const float moved = (q - cache.centres[i]).norm();
+  const float needed = std::min(cache.nearest[i] + moved, max_dist) + moved;
+  return needed <= cache.reach[i] * (1.0F - kRadiusMargin);
+}
+
+bool VoxelMap::serves(const QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count,
+                      float max_dist) const {
+  if (cache.revision != revision_ || cache.centres.size() != count) return false;
+  std::size_t misses = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    // A query the map cannot hold finds nothing either way; gathering again would not change that.
+    const bool never_gathered = !storable(queries[i]) && !cache.centres[i].allFinite();
+    misses += covered(cache, i, queries[i], max_dist) || never_gathered ? 0U : 1U;
+  }
+  return misses * kMissShare <= count;
+}
+
+void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist) const {
+  cache.revision = revision_;
+  cache.centres.assign(queries, queries + count);
+  cache.nearest.assign(count, std::numeric_limits<float>::infinity());
+  cache.reach.assign(count, 0.0F);
+  cache.begin.assign(count + 1, 0);
+  cache.entries.clear();
+  const float slack = kGatherSlack * max_dist;
+  for (std::size_t i = 0; i < count; ++i) {
+    cache.begin[i] = static_cast<std::uint32_t>(cache.entries.size());
+    prefetchAhead(i, count, [queries](std::size_t j) { return queries[j]; });
+    const Eigen::Vector3f& q = queries[i];
+    if (!storable(q)) {
+      cache.centres[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      continue;
+    }
+    float sq = 0.0F;
+    if (nearestWithin(q, max_dist * max_dist, &sq) >= 0) cache.nearest[i] = std::sqrt(sq);
+    cache.reach[i] = std::min(cache.nearest[i] + 2.0F * slack, max_dist + slack);
+    const float reach_sq = cache.reach[i] * cache.reach[i];
+    // The voxels this walk visits were mostly just fetched by the nearest search.
+    detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, q, &reach_sq,
+                          [&](const Voxel& voxel, float /*gap_sq*/) {
+                            for (const Entry& e : voxel.entries)
+                              if (squaredDistance(e, q) <= reach_sq) cache.entries.push_back(e);
+                          });
+  }
+  cache.begin[count] = static_cast<std::uint32_t>(cache.entries.size());
+}
+
+void VoxelMap::nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
+                            float* sq_dists, QueryCache& cache) const {
+  // Larger distances (the first frames, the recovery search's coarse stage) would gather too many
+  // points per query to pay off, and are rare; at tiny ones the float margin of covered() would not hold.
+  const bool cacheable = std::isfinite(max_dist) && max_dist >= 1e-3F * static_cast<float>(config_.voxel_size) &&
+                         max_dist * (1.0F + kGatherSlack) <= static_cast<float>(config_.voxel_size) && !voxels_.empty();
+  if (!cacheable) return nearestBatch(queries, count, max_dist, indices, sq_dists);
+  if (!serves(cache, queries, count, max_dist)) gather(cache, queries, count, max_dist);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3f& q = queries[i];
+    if (!covered(cache, i, q, max_dist)) {
+      indices[i] = nearest(q, max_dist, &sq_dists[i]);
+      continue;
+    }
+    float best_sq = max_dist * max_dist;  // as nearest() sets it
+    int best = -1;
+    for (std::uint32_t c = cache.begin[i]; c < cache.begin[i + 1]; ++c) {
+      const Entry& e = cache.entries[c];
+      keepNearer(squaredDistance(e, q), static_cast<int>(e.index), best_sq, best);
+    }
+    indices[i] = best;
+    if (best >= 0) sq_dists[i] = best_sq;
+  }
 }
 
 void VoxelMap::nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, std::vector<Candidate>& out) const {
@@ -49,10 +151,7 @@ void VoxelMap::nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, s
   detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, q, &bound_sq,
                         [&](const Voxel& voxel, float /*gap_sq*/) {
                           for (const Entry& e : voxel.entries) {
-                            const float dx = e.x - q.x();
-                            const float dy = e.y - q.y();
-                            const float dz = e.z - q.z();
-                            const Candidate c{dx * dx + dy * dy + dz * dz, e.index};
+                            const Candidate c{squaredDistance(e, q), e.index};
                             if (c.sq_dist > bound_sq) continue;
                             if (out.size() == k && !closer(c, out.back())) continue;
                             // Sorted insertion: k is small (about 10), a heap would not pay off.

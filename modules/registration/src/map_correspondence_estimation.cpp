@@ -107,10 +107,11 @@ void MapCorrespondenceEstimation<PointSource>::queryAll(const Vector3fVector& qu
   match.assign(queries.size(), -1);
   sq_distance.assign(queries.size(), 0.0F);
   const float max_sq = max_distance * max_distance;
-  detail::parallelChunks(queries.size(), threads_, [&](std::size_t begin, std::size_t end) {
+  if (map_ && query_caches_.size() < threads_) query_caches_.resize(threads_);
+  detail::parallelIndexedChunks(queries.size(), threads_, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     if (map_) {  // non-finite queries find nothing
       map_->nearestBatch(queries.data() + begin, end - begin, max_distance, match.data() + begin,
-                         sq_distance.data() + begin);
+                         sq_distance.data() + begin, query_caches_[chunk]);
       return;
     }
     pcl::Indices index(1);

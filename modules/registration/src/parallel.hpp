@@ -20,20 +20,27 @@ inline unsigned resolveThreads(unsigned requested) {
   return hw > 0 ? hw : 1;
 }
 
+/// Calls chunk(id, begin, end) for chunk id of the split, which depends only on n and threads.
 template <typename ChunkFn>
-void parallelChunks(std::size_t n, unsigned threads, ChunkFn&& chunk) {
+void parallelIndexedChunks(std::size_t n, unsigned threads, ChunkFn&& chunk) {
   const std::size_t useful = std::max<std::size_t>(n / kMinItemsPerThread, 1);
   const std::size_t count = std::min<std::size_t>(threads, useful);
   if (count <= 1) {
-    chunk(std::size_t{0}, n);
+    chunk(std::size_t{0}, std::size_t{0}, n);
     return;
   }
   std::vector<std::thread> workers;
   workers.reserve(count - 1);
   for (std::size_t id = 1; id < count; ++id)
-    workers.emplace_back([&chunk, n, id, count] { chunk(n * id / count, n * (id + 1) / count); });
-  chunk(std::size_t{0}, n / count);
+    workers.emplace_back([&chunk, n, id, count] { chunk(id, n * id / count, n * (id + 1) / count); });
+  chunk(std::size_t{0}, std::size_t{0}, n / count);
   for (std::thread& w : workers) w.join();
+}
+
+template <typename ChunkFn>
+void parallelChunks(std::size_t n, unsigned threads, ChunkFn&& chunk) {
+  parallelIndexedChunks(n, threads,
+                        [&chunk](std::size_t /*id*/, std::size_t begin, std::size_t end) { chunk(begin, end); });
 }
 
 }  // namespace swicp::registration::detail

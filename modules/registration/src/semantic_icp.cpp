@@ -226,7 +226,17 @@ void SemanticICP<PointSource>::match(Workspace& ws, const Eigen::Isometry3d& pos
 
   const PointCloudTarget& target = *this->target_;
   ws.clearBatch();
-  for (const pcl::Correspondence& m : ws.matches) {
+  // Matched map points lie scattered over the map: each read below is a cache miss unless fetched a
+  // few correspondences ahead (a MapPoint may straddle two cache lines).
+  constexpr std::size_t kPrefetchAhead = 8;
+  for (std::size_t j = 0; j < ws.matches.size(); ++j) {
+    if (j + kPrefetchAhead < ws.matches.size()) {
+      const auto* ahead =
+          reinterpret_cast<const char*>(&target[static_cast<std::size_t>(ws.matches[j + kPrefetchAhead].index_match)]);
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + sizeof(MapPoint) - 1);
+    }
+    const pcl::Correspondence& m = ws.matches[j];
     const MapPoint& q = target[static_cast<std::size_t>(m.index_match)];
     if (!registration::hasUsableNormal(q)) continue;
     const auto k = static_cast<std::size_t>(m.index_query);

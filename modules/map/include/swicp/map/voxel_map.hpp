@@ -99,6 +99,18 @@ class VoxelMap {
   void nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
                     float* sq_dists) const;
 
+  /// The map points near a batch of queries, kept between calls of the nearestBatch overload below so
+  /// that the same queries moved a little (ICP's iterations over one scan) scan a short contiguous list
+  /// each instead of walking the voxel table again (a walk is mostly cache misses). Opaque (defined
+  /// below); one per batch, or per chunk of a batch split across threads.
+  class QueryCache;
+  /// nearestBatch() through `cache`, with the same results bit for bit. A query is answered from the
+  /// cache when every map point that could be its nearest was gathered (same map state, and it moved
+  /// little enough: see covered()); the cache is gathered anew when more than a quarter of the queries
+  /// are not.
+  void nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices, float* sq_dists,
+                    QueryCache& cache) const;
+
   /// Estimates the normals of the listed points (indices into points(); negative ones are skipped) whose
   /// neighbourhood changed since their last estimate. Returns how many were estimated.
   std::size_t updateNormals(const int* indices, std::size_t count) const;
@@ -124,7 +136,8 @@ class VoxelMap {
   /// Total normals estimated since construction: lets tests and benchmarks see that only changed regions are
   /// recomputed.
   [[nodiscard]] std::uint64_t normalsComputed() const;
-  /// Incremented by every mutation; lets callers cache things derived from the map.
+  /// Changes with every mutation and is never shared by two maps (one process-wide counter), so callers
+  /// can cache things derived from a map state.
   [[nodiscard]] std::uint64_t revision() const { return revision_; }
 
  private:
@@ -133,6 +146,19 @@ class VoxelMap {
     float x, y, z;
     std::uint32_t index;
   };
+
+ public:
+  class QueryCache {
+    friend class VoxelMap;
+    std::uint64_t revision = 0;  // the map state the candidates were gathered from
+    std::vector<Eigen::Vector3f, Eigen::aligned_allocator<Eigen::Vector3f>> centres;
+    std::vector<float> nearest;        // distance from each centre to its nearest map point (infinity: none)
+    std::vector<float> reach;          // every map point this close to the centre was gathered
+    std::vector<std::uint32_t> begin;  // query i's candidates: entries[begin[i], begin[i + 1])
+    std::vector<Entry> entries;
+  };
+
+ private:
   struct Voxel {
     std::vector<Entry> entries;
     /// Upper bound of the neighbourhood_sq of its entries that are not due for an estimate: lets a change
@@ -172,6 +198,14 @@ class VoxelMap {
     if (i + kPointsAhead < count) prefetchPoints(position_of(i + kPointsAhead));
   }
   [[nodiscard]] int nearestWithin(const Eigen::Vector3f& q, float max_sq, float* sq_dist) const;
+  /// Whether `cache` holds these queries' candidates for max_dist, for all but a few of them.
+  [[nodiscard]] bool serves(const QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count,
+                            float max_dist) const;
+  void gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist) const;
+  /// Every map point that could be q's nearest within max_dist was gathered around query i's centre.
+  static bool covered(const QueryCache& cache, std::size_t i, const Eigen::Vector3f& q, float max_dist);
+  /// After a mutation: a new state (see revision()).
+  void bumpRevision();
   /// The k nearest within radius, ascending by (distance, index).
   void nearestK(const Eigen::Vector3f& q, std::size_t k, float radius, std::vector<Candidate>& out) const;
   void addPoint(const ScanPoint& p, const Eigen::Vector3f& position, Voxel& voxel, std::uint32_t frame);

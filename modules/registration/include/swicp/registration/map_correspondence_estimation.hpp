@@ -21,10 +21,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "swicp/core/point_types.hpp"
-
-namespace swicp::map {
-class VoxelMap;
-}
+#include "swicp/map/voxel_map.hpp"
 
 // Declared here, defined in map_correspondence_estimation.cpp (see the header comment).
 template <>
@@ -65,6 +62,8 @@ class MapCorrespondenceEstimation
 
   /// The fast path SemanticICP uses: queries are already transformed positions (target frame);
   /// correspondence k has index_query = position in `queries`. Returns false when no target is set.
+  /// Keeps the queries' nearby map points for the next call, so one estimator serves one caller at a
+  /// time (as PCL's estimators do).
   bool matchPoints(const Vector3fVector& queries, double max_distance, pcl::Correspondences& correspondences);
 
   /// Nearest target point of one query within max_distance (-1 if none); the index is ready first.
@@ -79,6 +78,8 @@ class MapCorrespondenceEstimation
 
   std::shared_ptr<const map::VoxelMap> map_;
   unsigned threads_ = 1;
+  /// One per chunk of a batch: ICP asks for the same scan points, moved a little, every iteration.
+  mutable std::vector<map::VoxelMap::QueryCache> query_caches_;
 };
 
 extern template class MapCorrespondenceEstimation<ScanPoint>;

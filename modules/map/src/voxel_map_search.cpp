@@ -86,7 +86,8 @@ bool VoxelMap::serves(const QueryCache& cache, const Eigen::Vector3f* queries, s
   return misses * kMissShare <= count;
 }
 
-void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist) const {
+void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist,
+                      int* indices, float* sq_dists) const {
   cache.revision = revision_;
   cache.centres.assign(queries, queries + count);
   cache.nearest.assign(count, std::numeric_limits<float>::infinity());
@@ -98,12 +99,14 @@ void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::si
     cache.begin[i] = static_cast<std::uint32_t>(cache.entries.size());
     prefetchAhead(i, count, [queries](std::size_t j) { return queries[j]; });
     const Eigen::Vector3f& q = queries[i];
+    indices[i] = -1;  // a query the map cannot hold finds nothing within a voxel (nearest() agrees)
     if (!storable(q)) {
       cache.centres[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       continue;
     }
-    float sq = 0.0F;
-    if (nearestWithin(q, max_dist * max_dist, &sq) >= 0) cache.nearest[i] = std::sqrt(sq);
+    // The answer itself, from the same call nearest() makes: the gathering call needs no second scan.
+    indices[i] = nearestWithin(q, max_dist * max_dist, &sq_dists[i]);
+    if (indices[i] >= 0) cache.nearest[i] = std::sqrt(sq_dists[i]);
     cache.reach[i] = std::min(cache.nearest[i] + 2.0F * slack, max_dist + slack);
     const float reach_sq = cache.reach[i] * cache.reach[i];
     // The voxels this walk visits were mostly just fetched by the nearest search.
@@ -123,7 +126,7 @@ void VoxelMap::nearestBatch(const Eigen::Vector3f* queries, std::size_t count, f
   const bool cacheable = std::isfinite(max_dist) && max_dist >= 1e-3F * static_cast<float>(config_.voxel_size) &&
                          max_dist * (1.0F + kGatherSlack) <= static_cast<float>(config_.voxel_size) && !voxels_.empty();
   if (!cacheable) return nearestBatch(queries, count, max_dist, indices, sq_dists);
-  if (!serves(cache, queries, count, max_dist)) gather(cache, queries, count, max_dist);
+  if (!serves(cache, queries, count, max_dist)) return gather(cache, queries, count, max_dist, indices, sq_dists);
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector3f& q = queries[i];
     if (!covered(cache, i, q, max_dist)) {

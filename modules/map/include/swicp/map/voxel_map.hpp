@@ -201,7 +201,9 @@ class VoxelMap {
   /// Whether `cache` holds these queries' candidates for max_dist, for all but a few of them.
   [[nodiscard]] bool serves(const QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count,
                             float max_dist) const;
-  void gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist) const;
+  /// Fills `cache` for these queries and answers them as nearestBatch() does.
+  void gather(QueryCache& cache, const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
+              float* sq_dists) const;
   /// Every map point that could be q's nearest within max_dist was gathered around query i's centre.
   static bool covered(const QueryCache& cache, std::size_t i, const Eigen::Vector3f& q, float max_dist);
   /// After a mutation: a new state (see revision()).

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <set>
+#include <tuple>
 
 #include "swicp/odometry/preprocess.hpp"
 
@@ -58,6 +61,37 @@ TEST(VoxelDownsample, IsDeterministicAndBoundedByVoxelCount) {
   // A 10 m circle crosses at most ~ 2·π·10 / 0.5 · 2 cells; far fewer than the input.
   EXPECT_LT(a.size(), 300U);
   EXPECT_GT(a.size(), 100U);
+}
+
+// The downsampler skips the key computation for a point in the previous point's voxel; a brute-force
+// first-per-voxel must agree on runs of neighbouring points that straddle voxel faces, sit exactly on
+// them, lie at negative coordinates, or are so far out that their cells are clamped.
+TEST(VoxelDownsample, EqualsABruteForceFirstPerVoxelAtVoxelFaces) {
+  const double voxel = 0.8;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.05F, 0.05F);
+  std::uniform_int_distribution<int> cell(-6, 6);
+  Cloud in;
+  for (int run = 0; run < 400; ++run) {
+    const float x = static_cast<float>(cell(rng) * voxel);  // a voxel face, then small steps across it
+    const float y = run % 5 == 0 ? 3.0e9F : static_cast<float>(cell(rng) * voxel);
+    const float z = static_cast<float>(cell(rng) * voxel) * 0.5F;
+    for (int k = 0; k < 12; ++k) {
+      const float dx = k == 0 ? 0.0F : jitter(rng);
+      in.push_back(ScanPoint(x + dx, y + jitter(rng) * static_cast<float>(k % 2), z + jitter(rng), 0,
+                             static_cast<std::uint32_t>(in.size())));
+    }
+  }
+  std::set<std::tuple<double, double, double>> seen;
+  std::vector<std::uint32_t> expected;
+  const double inverse = 1.0 / voxel;  // the cell is floor(c * (1 / voxel)), in double, clamped
+  for (const auto& p : in) {
+    const auto key = [&](float c) { return std::clamp(std::floor(double(c) * inverse), -2.0e9, 2.0e9); };
+    if (seen.insert({key(p.x), key(p.y), key(p.z)}).second) expected.push_back(p.label);
+  }
+  const Cloud out = swicp::odometry::voxelDownsample(in, voxel);
+  ASSERT_EQ(out.size(), expected.size());
+  for (std::size_t i = 0; i < out.size(); ++i) ASSERT_EQ(out[i].label, expected[i]) << i;
 }
 
 TEST(CropAndDownsample, EqualsCropThenDownsample) {

@@ -20,6 +20,16 @@ map::VoxelKey keyOf(const ScanPoint& p, double inv_voxel) {
   return {cell(p.x, inv_voxel), cell(p.y, inv_voxel), cell(p.z, inv_voxel)};
 }
 
+/// Whether keyOf(p) is `key`, decided without floor(): floor(v) = k exactly when k <= v < k + 1. A
+/// false answer is not final (a clamped key), so callers fall back to keyOf.
+bool inVoxel(const ScanPoint& p, double inv_voxel, const map::VoxelKey& key) {
+  const auto within = [inv_voxel](double coordinate, std::int32_t k) {
+    const double v = coordinate * inv_voxel;
+    return v >= k && v < k + 1.0;
+  };
+  return within(p.x, key.x) && within(p.y, key.y) && within(p.z, key.z);
+}
+
 bool isFinite(const ScanPoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 Cloud withHeaderOf(const Cloud& scan) {
@@ -62,11 +72,12 @@ Cloud firstPerVoxel(const Cloud& scan, double voxel_size, Keep&& keep) {
   map::VoxelTable<std::uint8_t> occupied;
   const double inv = 1.0 / voxel_size;
   // A scan's neighbouring returns mostly share a voxel: one in the voxel of the previous accepted point
-  // is known to be a repeat without a hash lookup.
+  // is known to be a repeat without a hash lookup, and mostly without computing its key.
   map::VoxelKey previous{};
   bool has_previous = false;
   for (const auto& p : scan) {
     if (!isFinite(p) || !keep(p)) continue;
+    if (has_previous && inVoxel(p, inv, previous)) continue;
     const map::VoxelKey key = keyOf(p, inv);
     if (has_previous && key == previous) continue;
     previous = key;

@@ -273,4 +273,39 @@ TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
   EXPECT_LT(quantile(errors, 0.5), 0.01);
 }
 
+/// Runs the nuScenes frames in `order` through the defaults (frame periods from the recording) and
+/// scores each step against the reference's relative pose between the same two frames.
+FrameErrors nuscenesInOrder(const std::vector<std::size_t>& order) {
+  const auto sequence = swicp::io::Sequence::open(kData / "real_nuscenes_2hz");
+  const swicp::io::Trajectory& reference = *sequence.groundTruth();
+  auto pipeline = defaultPipeline("semantickitti");
+  swicp::io::Trajectory reordered;
+  swicp::io::Trajectory estimate;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k > 0) pipeline->setFramePeriod(std::abs(sequence.times()[order[k]] - sequence.times()[order[k - 1]]));
+    const auto result = pipeline->process(sequence.readScan(order[k]), k);
+    EXPECT_FALSE(result.fallback) << "frame " << order[k] << ": " << swicp::odometry::fallbackReasonName(result.reason);
+    reordered.push_back(reference[order[k]]);
+    estimate.push_back(result.pose);
+  }
+  return frameErrors(reordered, estimate);
+}
+
+// The 2 Hz car backwards: every step reversed, as a robot reversing down a street (the first step 1.0 m,
+// the last 4.5 m, all along the LiDAR's -y). The same bounds as forwards, where the
+// defaults measure median 3.8 cm / 0.15 deg, max 8.8 cm; backwards measured 3.3 cm / 0.16 deg, max
+// 9.1 cm. (At stride 2 the first step is 9.3 m along the LiDAR's y axis, which the forward startup
+// offsets along x do not reach: docs/results.md, issue #9.)
+TEST(RealPlatforms, NuscenesBackwardsTracksAsForwards) {
+  SWICP_REQUIRE_SHARED_DATA("real_nuscenes_2hz");
+  const std::size_t frames = swicp::io::Sequence::open(kData / "real_nuscenes_2hz").size();
+  std::vector<std::size_t> backwards(frames);
+  for (std::size_t i = 0; i < frames; ++i) backwards[i] = frames - 1 - i;
+  const FrameErrors e = nuscenesInOrder(backwards);
+  report("real_nuscenes_2hz backwards", e);
+  EXPECT_LE(quantile(e.translation, 0.5), 0.046);
+  EXPECT_LE(quantile(e.rotation, 0.5), 0.20);
+  EXPECT_LE(quantile(e.translation, 1.0), 0.10);
+}
+
 }  // namespace

@@ -8,5 +8,5 @@ target_include_directories(pcl_baseline_odometry SYSTEM PRIVATE ${PCL_INCLUDE_DI
 # Scan subsampling against a plain unordered_set baseline in the same binary.
 add_executable(bench_subsample bench_subsample.cpp)
 swicp_target_options(bench_subsample)
-target_link_libraries(bench_subsample PRIVATE swicp::odometry benchmark::benchmark)
+target_link_libraries(bench_subsample PRIVATE swicp::odometry swicp::io benchmark::benchmark)
 target_compile_definitions(bench_subsample PRIVATE SWICP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,16 +1,16 @@
 // Scan subsampling (the map subset's first point per voxel, after the range crop) on KITTI HDL-64E
 // geometry: swicp's cropAndDownsample against a plain baseline in the same binary, a
-// std::unordered_set of std::floor keys, so the ratio holds on any machine. The six real scans are
-// used when ../shared/data is there, a synthetic street otherwise (the counters say which).
+// std::unordered_set of std::floor keys, so the ratio holds on any machine. On the six real scans of
+// ../shared/data; without them both benchmarks report the missing folder and skip.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <random>
 #include <tuple>
 #include <unordered_set>
+#include <vector>
 
+#include "swicp/io/sequence.hpp"
 #include "swicp/odometry/preprocess.hpp"
 
 namespace {
@@ -22,43 +22,16 @@ constexpr double kVoxel = 0.8;  // the car sizes' map voxel (docs/config.md)
 constexpr double kMinRange = 2.0;
 constexpr double kMaxRange = 100.0;
 
-Cloud readBin(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  float v[4];
-  Cloud scan;
-  while (in.read(reinterpret_cast<char*>(v), sizeof(v))) scan.push_back(ScanPoint(v[0], v[1], v[2], v[3]));
-  return scan;
-}
-
-Cloud syntheticStreet() {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> along(-60.0F, 60.0F);
-  Cloud scan;
-  for (int i = 0; i < 40000; ++i) {
-    const float x = along(rng);
-    scan.push_back(ScanPoint(x, along(rng), -1.7F));
-    scan.push_back(ScanPoint(x, 8.0F, 0.05F * along(rng)));
-    scan.push_back(ScanPoint(x, -8.0F, 0.05F * along(rng)));
-  }
-  return scan;
-}
-
-struct Scans {
-  std::vector<Cloud> clouds;
-  bool real = false;
-};
-
-const Scans& scans() {
-  static const Scans s = [] {
-    Scans out;
-    const std::filesystem::path dir =
-        std::filesystem::path(SWICP_SHARED_DATA_DIR) / "kitti_hdl64_6frames/sequences/00/velodyne";
-    for (int i = 0; i < 6; ++i) {
-      const auto file = dir / ("00000" + std::to_string(i) + ".bin");
-      if (std::filesystem::exists(file)) out.clouds.push_back(readBin(file));
+/// The six real scans, or none without ../shared/data.
+const std::vector<Cloud>& scans() {
+  static const std::vector<Cloud> s = [] {
+    std::vector<Cloud> out;
+    const std::filesystem::path kitti =
+        std::filesystem::path(SWICP_SHARED_DATA_DIR) / "kitti_hdl64_6frames/sequences/00";
+    if (std::filesystem::exists(kitti)) {
+      const auto sequence = swicp::io::Sequence::open(kitti);
+      for (std::size_t i = 0; i < sequence.size(); ++i) out.push_back(sequence.readScan(i));
     }
-    out.real = !out.clouds.empty();
-    if (!out.real) out.clouds.push_back(syntheticStreet());
     return out;
   }();
   return s;
@@ -87,18 +60,21 @@ Cloud plainSubsample(const Cloud& scan) {
 
 template <typename Subsample>
 void run(benchmark::State& state, Subsample&& subsample) {
+  if (scans().empty()) {
+    state.SkipWithError("needs ../shared/data/kitti_hdl64_6frames");
+    return;
+  }
   std::size_t kept = 0;
   std::size_t returns = 0;
   for (auto _ : state) {
     kept = 0;
     returns = 0;
-    for (const Cloud& scan : scans().clouds) {
+    for (const Cloud& scan : scans()) {
       kept += subsample(scan).size();
       returns += scan.size();
     }
   }
-  state.counters["scans"] = static_cast<double>(scans().clouds.size());
-  state.counters["real_kitti"] = scans().real ? 1.0 : 0.0;
+  state.counters["scans"] = static_cast<double>(scans().size());
   state.counters["kept"] = static_cast<double>(kept);
   state.counters["returns"] = static_cast<double>(returns);
 }

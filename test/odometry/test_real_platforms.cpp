@@ -292,10 +292,8 @@ FrameErrors nuscenesInOrder(const std::vector<std::size_t>& order) {
 }
 
 // The 2 Hz car backwards: every step reversed, as a robot reversing down a street (the first step 1.0 m,
-// the last 4.5 m, all along the LiDAR's -y). The same bounds as forwards, where the
-// defaults measure median 3.8 cm / 0.15 deg, max 8.8 cm; backwards measured 3.3 cm / 0.16 deg, max
-// 9.1 cm. (At stride 2 the first step is 9.3 m along the LiDAR's y axis, which the forward startup
-// offsets along x do not reach: docs/results.md, issue #9.)
+// the last 4.5 m, all along the LiDAR's -y). The same bounds as forwards, where the defaults measure
+// median 3.8 cm / 0.15 deg, max 8.8 cm; backwards measured 3.3 cm / 0.16 deg, max 9.1 cm.
 TEST(RealPlatforms, NuscenesBackwardsTracksAsForwards) {
   SWICP_REQUIRE_SHARED_DATA("real_nuscenes_2hz");
   const std::size_t frames = swicp::io::Sequence::open(kData / "real_nuscenes_2hz").size();
@@ -306,6 +304,24 @@ TEST(RealPlatforms, NuscenesBackwardsTracksAsForwards) {
   EXPECT_LE(quantile(e.translation, 0.5), 0.046);
   EXPECT_LE(quantile(e.rotation, 0.5), 0.20);
   EXPECT_LE(quantile(e.translation, 1.0), 0.10);
+}
+
+// Every other frame: 1 s and 2-9.3 m between frames, the first step 9.3 m along the LiDAR's +y (its
+// forward) with no velocity known yet. The forward startup offsets search along +x only; before the
+// occupancy-correlation start (startup_shift.hpp) this first registration landed 6.05 m off, accepted.
+// Steps twice as long as forwards: bounds of 7 cm / 0.3 deg median and 0.3 m worst (measured 5.6 cm /
+// 0.22 deg, worst 16.6 cm).
+TEST(RealPlatforms, NuscenesAtStrideTwoFindsTheFirstStepAlongTheSensorsY) {
+  SWICP_REQUIRE_SHARED_DATA("real_nuscenes_2hz");
+  const std::size_t frames = swicp::io::Sequence::open(kData / "real_nuscenes_2hz").size();
+  std::vector<std::size_t> stride_two;
+  for (std::size_t i = 0; i < frames; i += 2) stride_two.push_back(i);
+  const FrameErrors e = nuscenesInOrder(stride_two);
+  report("real_nuscenes_2hz stride 2", e);
+  EXPECT_LT(e.translation.front(), 0.3) << "the first step";
+  EXPECT_LE(quantile(e.translation, 0.5), 0.07);
+  EXPECT_LE(quantile(e.rotation, 0.5), 0.30);
+  EXPECT_LE(quantile(e.translation, 1.0), 0.30);
 }
 
 }  // namespace

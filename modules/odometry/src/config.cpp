@@ -65,7 +65,8 @@ const KeyTable<OdometrySettings>& odometryTable() {
     t.number("min_motion", &O::min_motion, 0.0, 10.0, "frames moving less (m) do not update the adaptive threshold");
     t.number("startup_max_speed", &O::startup_max_speed, 0.0, 100.0,
              "while the velocity is unknown (first frame, map reset) ICP also starts from forward offsets up to this "
-             "speed x scan period, keeping the best point-to-point fit (among fits within 5 %, a clearly smaller "
+             "speed x scan period, and from an occupancy-correlation shift within that reach where they do not "
+             "cover it, keeping the best point-to-point fit (among fits within 5 %, a clearly smaller "
              "point-to-plane residual) (m/s; 0 = off)");
     t.number("startup_step", &O::startup_step, 0.05, 10.0, "spacing of the startup offsets (m)");
     t.flag("recovery", &O::recovery,

@@ -16,7 +16,8 @@
 // Startup (velocity unknown): ICP from forward offsets up to startup_max_speed x frame interval, each a
 // full registration, ties to the smaller offset, only points within max_range - reach - cap of the
 // sensor scored (the band a moving sensor sees newly at its far end would favour the standing start);
-// among results that fit alike, clearly smaller point-to-plane residuals decide.
+// among results that fit alike, clearly smaller point-to-plane residuals decide. One more start, where
+// the offsets along +x do not reach: the shift of a bird's-eye occupancy correlation (startup_shift.hpp).
 // Recovery: every hypothesis registered coarsely (a subsample, widened correspondence distance, few
 // iterations), the best kRefined refined with the normal settings, the primary result kept unless one
 // of them fits clearly better.
@@ -25,6 +26,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "startup_shift.hpp"
 #include "swicp/odometry/pipeline.hpp"
 
 namespace swicp::odometry {
@@ -263,6 +265,23 @@ OdometryPipeline::Registration OdometryPipeline::searchHypotheses(
   return best;
 }
 
+std::optional<OdometryPipeline::Hypothesis> OdometryPipeline::shiftedStart(const Cloud& source,
+                                                                           const Eigen::Isometry3d& prediction,
+                                                                           double reach) const {
+  if (!scale_ || !(reach > 0.0)) return std::nullopt;
+  const double cell = scale_->registration_voxel;
+  const auto shift = bestHorizontalShift(map_->points(), source, prediction, cell, reach);
+  if (!shift) return std::nullopt;
+  const Eigen::Vector3d world(shift->x(), shift->y(), 0.0);
+  const Eigen::Vector3d along = prediction.linear().transpose() * world;  // in the sensor's frame
+  const bool forward_covers = std::abs(along.y()) <= cell && along.x() >= -cell && along.x() <= reach + cell;
+  if (forward_covers) return std::nullopt;
+  Eigen::Isometry3d start = prediction;
+  start.pretranslate(world);
+  const auto decimetres = [](double metres) { return signedNumber(std::round(metres * 10.0) / 10.0 + 0.0); };
+  return Hypothesis{"shift_" + decimetres(along.x()) + "_" + decimetres(along.y()), start};
+}
+
 OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& source,
                                                                    const Eigen::Isometry3d& prediction,
                                                                    std::size_t frame, FrameResult& result) {
@@ -279,6 +298,7 @@ OdometryPipeline::Registration OdometryPipeline::registerAtStartup(const Cloud& 
   std::vector<StartupFit> fits;
   std::vector<Hypothesis> guesses = {{"prediction", prediction}};
   guesses.insert(guesses.end(), offsets.begin(), offsets.end());
+  if (auto shifted = shiftedStart(source, prediction, reach)) guesses.push_back(*shifted);
   Start first;
   for (const Hypothesis& guess : guesses) {
     FrameResult trial = result;

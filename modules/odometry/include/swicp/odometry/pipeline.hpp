@@ -121,6 +121,10 @@ class OdometryPipeline {
   Registration searchHypotheses(const Cloud& source, const Eigen::Isometry3d& prediction,
                                 const std::vector<Hypothesis>& candidates, const Registration& primary,
                                 const FrameResult& primary_result, std::size_t frame, FrameResult& result);
+  /// The occupancy correlation's start (startup_shift.hpp) when the forward offsets within `reach` do
+  /// not cover it: a platform at speed whose sensor's +x is not its direction of travel.
+  [[nodiscard]] std::optional<Hypothesis> shiftedStart(const Cloud& source, const Eigen::Isometry3d& prediction,
+                                                       double reach) const;
   /// While the velocity is unknown: ICP from forward offsets too, keeping the best overlap.
   Registration registerAtStartup(const Cloud& source, const Eigen::Isometry3d& prediction, std::size_t frame,
                                  FrameResult& result);

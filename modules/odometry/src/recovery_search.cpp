@@ -52,6 +52,7 @@ constexpr double kAliasResidual = 0.9;
 constexpr double kStartupMisfitTolerance = 1.05;  // startup misfits this close count as alike (registerAtStartup)
 constexpr double kObservedRadius = 3.0;           // in misfit caps: farther from every map point = unobserved
 constexpr double kMinObserved = 0.1;              // a hypothesis must put this fraction of the scan on the map
+constexpr double kMaxShiftSteps = 48.0;           // cells each way of the startup occupancy correlation
 
 Cloud strided(const Cloud& source, std::size_t target) {
   if (source.size() <= target) return source;
@@ -269,7 +270,9 @@ std::optional<OdometryPipeline::Hypothesis> OdometryPipeline::shiftedStart(const
                                                                            const Eigen::Isometry3d& prediction,
                                                                            double reach) const {
   if (!scale_ || !(reach > 0.0)) return std::nullopt;
-  const double cell = scale_->registration_voxel;
+  // At most kMaxShiftSteps cells each way: a fine voxel (a sparse sensor's point floor) with a long reach
+  // would otherwise try millions of shifts; ICP's startup basin is metres wide, so the grid need not be fine.
+  const double cell = std::max(scale_->registration_voxel, reach / kMaxShiftSteps);
   const auto shift = bestHorizontalShift(map_->points(), source, prediction, cell, reach);
   if (!shift) return std::nullopt;
   const Eigen::Vector3d world(shift->x(), shift->y(), 0.0);

@@ -191,21 +191,29 @@ std::unique_ptr<swicp::odometry::OdometryPipeline> defaultPipeline(const std::st
   return std::make_unique<swicp::odometry::OdometryPipeline>(swicp::odometry::parseConfig(doc), std::move(weights));
 }
 
-/// Registers the six KITTI scans in the given order; returns each step's length per original frame.
-std::vector<double> kittiStepsPerFrame(const std::vector<std::size_t>& order) {
-  const auto sequence = swicp::io::Sequence::open(kData / "kitti_hdl64_6frames/sequences/00");
-  auto pipeline = defaultPipeline("semantickitti");
-  std::vector<double> steps;
-  Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();
+/// The poses the defaults give for the frames of `sequence` in `order` (frame periods from its times),
+/// every registration expected to pass.
+swicp::io::Trajectory posesInOrder(const swicp::io::Sequence& sequence, const std::string& ontology,
+                                   const std::vector<std::size_t>& order) {
+  auto pipeline = defaultPipeline(ontology);
+  swicp::io::Trajectory poses;
   for (std::size_t k = 0; k < order.size(); ++k) {
     if (k > 0) pipeline->setFramePeriod(std::abs(sequence.times()[order[k]] - sequence.times()[order[k - 1]]));
     const auto result = pipeline->process(sequence.readScan(order[k]), k);
-    EXPECT_FALSE(result.fallback) << "scan " << order[k] << ": " << swicp::odometry::fallbackReasonName(result.reason);
-    if (k > 0) {
-      const double gap = std::abs(static_cast<double>(order[k]) - static_cast<double>(order[k - 1]));
-      steps.push_back((previous.inverse() * result.pose).translation().norm() / gap);
-    }
-    previous = result.pose;
+    EXPECT_FALSE(result.fallback) << "frame " << order[k] << ": " << swicp::odometry::fallbackReasonName(result.reason);
+    poses.push_back(result.pose);
+  }
+  return poses;
+}
+
+/// Registers the six KITTI scans in the given order; returns each step's length per original frame.
+std::vector<double> kittiStepsPerFrame(const std::vector<std::size_t>& order) {
+  const auto sequence = swicp::io::Sequence::open(kData / "kitti_hdl64_6frames/sequences/00");
+  const swicp::io::Trajectory poses = posesInOrder(sequence, "semantickitti", order);
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const double gap = std::abs(static_cast<double>(order[k]) - static_cast<double>(order[k - 1]));
+    steps.push_back((poses[k - 1].inverse() * poses[k]).translation().norm() / gap);
   }
   return steps;
 }
@@ -273,22 +281,14 @@ TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {
   EXPECT_LT(quantile(errors, 0.5), 0.01);
 }
 
-/// Runs the nuScenes frames in `order` through the defaults (frame periods from the recording) and
-/// scores each step against the reference's relative pose between the same two frames.
+/// The nuScenes frames in `order` through the defaults, each step scored against the reference's
+/// relative pose between the same two frames.
 FrameErrors nuscenesInOrder(const std::vector<std::size_t>& order) {
   const auto sequence = swicp::io::Sequence::open(kData / "real_nuscenes_2hz");
   const swicp::io::Trajectory& reference = *sequence.groundTruth();
-  auto pipeline = defaultPipeline("semantickitti");
   swicp::io::Trajectory reordered;
-  swicp::io::Trajectory estimate;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (k > 0) pipeline->setFramePeriod(std::abs(sequence.times()[order[k]] - sequence.times()[order[k - 1]]));
-    const auto result = pipeline->process(sequence.readScan(order[k]), k);
-    EXPECT_FALSE(result.fallback) << "frame " << order[k] << ": " << swicp::odometry::fallbackReasonName(result.reason);
-    reordered.push_back(reference[order[k]]);
-    estimate.push_back(result.pose);
-  }
-  return frameErrors(reordered, estimate);
+  for (const std::size_t i : order) reordered.push_back(reference[i]);
+  return frameErrors(reordered, posesInOrder(sequence, "semantickitti", order));
 }
 
 // The 2 Hz car backwards: every step reversed, as a robot reversing down a street (the first step 1.0 m,

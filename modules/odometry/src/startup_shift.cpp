@@ -1,6 +1,5 @@
 #include "startup_shift.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -33,9 +32,10 @@ std::optional<Eigen::Vector2d> bestHorizontalShift(const pcl::PointCloud<MapPoin
   std::vector<map::VoxelKey> scan_cells;
   for (const auto& p : scan) {
     const auto key = cellOf(pose * Eigen::Vector3d(p.x, p.y, p.z), inverse);
-    if (!key || seen.find(*key) != nullptr) continue;
-    seen[*key] = 1;
-    scan_cells.push_back(*key);
+    if (!key) continue;
+    const std::size_t before = seen.size();
+    (void)seen[*key];
+    if (seen.size() != before) scan_cells.push_back(*key);
   }
   const int steps = static_cast<int>(std::floor(reach * inverse));
   std::size_t best_overlap = 0;

@@ -47,6 +47,8 @@ py::dict frameDict(const Result& r) {
   d["elevation_sigma_deg"] = r.elevation.sigma_deg;
   d["elevation_spread_deg"] = r.elevation.spread_deg;
   d["elevation_pairs"] = r.elevation.pairs;
+  d["translation_sigma_m"] = r.translation_sigma;
+  d["registration_voxel_m"] = r.registration_voxel;
   for (const auto& [name, value] : r.weight_state) d[py::str(name)] = value;  // "<stage>.<name>", as frames.csv
   d["detail"] = r.detail;
   d["pose"] = poseToArray(r.pose);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,17 +38,21 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   r.degenerate = true;
   r.cpu_ms = 4.25;
   r.elevation.pairs = 3;
+  r.translation_sigma = std::numeric_limits<double>::infinity();
+  r.registration_voxel = 0.75;
   writer.append(r);
   const auto lines = linesOf(file);  // readable while the writer is still open: rows are flushed
   ASSERT_EQ(lines.size(), 2U);
   const auto header = swicp::splitList(lines[0]);
   const auto row = swicp::splitList(lines[1]);
-  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 16U);
+  EXPECT_EQ(header.size(), 5U + swicp::kCategoryCount + 18U);
   // New columns go after cpu_ms, so readers by column position keep working.
   EXPECT_EQ(header[5 + swicp::kCategoryCount + 8], "cpu_ms");
   EXPECT_EQ(header[5 + swicp::kCategoryCount + 9], "recovered");
   EXPECT_EQ(header[5 + swicp::kCategoryCount + 10], "hypothesis");
-  EXPECT_EQ(header.back(), "elevation_pairs");
+  EXPECT_EQ(header[header.size() - 3], "elevation_pairs");
+  EXPECT_EQ(header[header.size() - 2], "translation_sigma_m");
+  EXPECT_EQ(header.back(), "registration_voxel_m");
   EXPECT_EQ(header[5], "weight_structure");
   EXPECT_EQ(header[5 + swicp::kCategoryCount - 1], "weight_void");
   ASSERT_EQ(row.size(), header.size());
@@ -58,7 +63,9 @@ TEST(FramesCsv, HeaderHasOneColumnPerCategoryAndRowsMatch) {
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 8], "4.250");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 9], "0");
   EXPECT_EQ(row[5 + swicp::kCategoryCount + 10], "prediction");
-  EXPECT_EQ(row.back(), "3");  // elevation_pairs
+  EXPECT_EQ(row[row.size() - 3], "3");    // elevation_pairs
+  EXPECT_EQ(row[row.size() - 2], "inf");  // a free direction: no bound, not a misleading 0
+  EXPECT_EQ(row.back(), "0.75");
   std::filesystem::remove(file);
 }
 
@@ -75,7 +82,8 @@ TEST(FramesCsv, ReportedStateGetsAColumnPerNameAndAnEmptyCellWhenAFrameLacksIt) 
   writer.append(r);
   const auto lines = linesOf(file);
   ASSERT_EQ(lines.size(), 3U);
-  EXPECT_TRUE(lines[0].ends_with(",elevation_pairs,adaptive.lambda_structure,adaptive.lambda_vegetation")) << lines[0];
+  EXPECT_TRUE(lines[0].ends_with(",registration_voxel_m,adaptive.lambda_structure,adaptive.lambda_vegetation"))
+      << lines[0];
   EXPECT_TRUE(lines[1].ends_with(",0,1.5,0.25")) << lines[1];
   EXPECT_TRUE(lines[2].ends_with(",0,2,")) << lines[2];
   std::filesystem::remove(file);

@@ -26,6 +26,7 @@
 #include "swicp/io/sequence.hpp"
 #include "swicp/odometry/pipeline.hpp"
 #include "swicp/odometry/runner.hpp"
+#include "swicp/sim/simulator.hpp"
 #include "shared_data.hpp"
 
 namespace {
@@ -322,6 +323,50 @@ TEST(RealPlatforms, NuscenesAtStrideTwoFindsTheFirstStepAlongTheSensorsY) {
   EXPECT_LE(quantile(e.translation, 0.5), 0.07);
   EXPECT_LE(quantile(e.rotation, 0.5), 0.30);
   EXPECT_LE(quantile(e.translation, 1.0), 0.30);
+}
+
+/// The per-frame results of the dataset's default config over `frames` simulated frames.
+std::vector<swicp::odometry::FrameResult> simulatedRun(const std::string& scenario, swicp::sim::Platform platform,
+                                                       std::uint64_t seed, std::size_t frames) {
+  swicp::sim::SimOptions options;
+  options.scenario = scenario;
+  options.platform = platform;
+  options.frames = frames;
+  options.seed = seed;
+  const swicp::sim::Simulator sim(options);
+  auto pipeline = defaultPipeline(scenario == "offroad" ? "rellis3d" : "semantickitti");
+  std::vector<swicp::odometry::FrameResult> results;
+  for (std::size_t k = 0; k < frames; ++k) results.push_back(pipeline->process(sim.scan(k).cloud, k));
+  return results;
+}
+
+double medianSigma(const std::vector<swicp::odometry::FrameResult>& results, std::size_t from, std::size_t to) {
+  std::vector<double> sigmas;
+  for (std::size_t k = from; k < to; ++k) sigmas.push_back(results[k].translation_sigma);
+  return quantile(sigmas, 0.5);
+}
+
+// odometry.target_precision on the two kinds of scene it separates (training seeds; docs/config.md):
+// an off-road walk through vegetation predicts about 0.8-1 cm at the first scan's sizes and steps finer
+// right after the warm-up, which lowers the predicted sigma; a simulated city drive predicts 0.4-0.6 cm
+// and keeps the car sizes, so its frame time stays as it was.
+TEST(PointDensity, RoughOffRoadWalkStepsFinerAndACityDriveKeepsItsSizes) {
+  const auto walk = simulatedRun("offroad", swicp::sim::Platform::handheld, 304, 20);
+  EXPECT_LT(walk.back().registration_voxel, walk.front().registration_voxel / 1.4);
+  EXPECT_GT(walk.back().points_used, 2 * walk.front().points_used);
+  const double before = medianSigma(walk, 5, 11);
+  const double after = medianSigma(walk, 16, 20);
+  std::cout << "off-road walk: sigma " << before << " m at " << walk.front().registration_voxel << " m voxels, "
+            << after << " m at " << walk.back().registration_voxel << " m\n";
+  EXPECT_GT(before, swicp::odometry::OdometrySettings{}.target_precision);
+  EXPECT_LT(after, 0.8 * before);
+  for (const auto& frame : walk) EXPECT_FALSE(frame.fallback) << "frame " << frame.frame;
+
+  const auto drive = simulatedRun("urban", swicp::sim::Platform::car, 11, 30);
+  for (const auto& frame : drive) {
+    EXPECT_EQ(frame.registration_voxel, drive.front().registration_voxel) << "frame " << frame.frame;
+    EXPECT_FALSE(frame.fallback) << "frame " << frame.frame;
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "swicp/odometry/scan_scale.hpp"
@@ -82,6 +83,74 @@ TEST(ScanScale, EmptyScanFallsBackToTheCarSizes) {
   EXPECT_EQ(scale.range_p90, 0.0);
   EXPECT_DOUBLE_EQ(scale.registration_voxel, swicp::odometry::kCarRegistrationVoxel);
   EXPECT_EQ(scale.registration_points, 0U);
+}
+
+using swicp::odometry::DensityController;
+using swicp::odometry::ScanScale;
+
+/// Feeds `count` registrations of predicted sigma `sigma` (m); returns how many changed the sizes.
+int feed(DensityController& controller, ScanScale& scale, double sigma, std::size_t count) {
+  int changes = 0;
+  for (std::size_t k = 0; k < count; ++k) changes += controller.observe(sigma, scale) ? 1 : 0;
+  return changes;
+}
+
+constexpr std::size_t kWindow = DensityController::kWindow;
+
+TEST(DensityController, StepsFinerWhileSigmaIsAboveTheTargetAtMostTwice) {
+  const ScanScale first;  // the car sizes, 0.8 / 1.5 m
+  ScanScale scale = first;
+  OdometrySettings settings;
+  settings.target_precision = 0.008;
+  DensityController controller(first, settings);
+  EXPECT_EQ(feed(controller, scale, 0.02, kWindow), 0) << "the first window is a warm-up";
+  EXPECT_EQ(feed(controller, scale, 0.02, kWindow - 1), 0) << "a decision needs a full window";
+  EXPECT_EQ(feed(controller, scale, 0.02, 1), 1);
+  EXPECT_NEAR(scale.registration_voxel, 1.5 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(scale.map_voxel / scale.registration_voxel, 0.8 / 1.5, 1e-12) << "the map voxel follows";
+  EXPECT_EQ(feed(controller, scale, 0.02, 10 * kWindow), 1) << "capped at kMaxFinerSteps";
+  EXPECT_NEAR(scale.registration_voxel, 0.75, 1e-12);
+  // Between half the target and the target nothing moves; below half it steps back to the first sizes.
+  EXPECT_EQ(feed(controller, scale, 0.005, 4 * kWindow), 0);
+  EXPECT_EQ(feed(controller, scale, 0.003, 10 * kWindow), 2);
+  EXPECT_DOUBLE_EQ(scale.registration_voxel, first.registration_voxel);
+  EXPECT_DOUBLE_EQ(scale.map_voxel, first.map_voxel);
+}
+
+TEST(DensityController, DecidesOnTheMedianSoOneBadFrameDoesNotRefine) {
+  const ScanScale first;
+  ScanScale scale = first;
+  DensityController controller(first, OdometrySettings{});
+  feed(controller, scale, 0.004, kWindow);  // warm-up
+  const double window[] = {0.004, std::numeric_limits<double>::infinity(), 0.05, 0.004, 0.005};
+  int changes = 0;
+  for (const double sigma : window) changes += controller.observe(sigma, scale) ? 1 : 0;
+  EXPECT_EQ(changes, 0);
+  EXPECT_DOUBLE_EQ(scale.registration_voxel, first.registration_voxel);
+}
+
+TEST(DensityController, ExplicitRegistrationVoxelOrZeroTargetKeepsTheSizes) {
+  const ScanScale first;
+  OdometrySettings explicit_voxel;
+  explicit_voxel.registration_voxel_size = 1.5;
+  OdometrySettings off;
+  off.target_precision = 0.0;
+  for (const auto& settings : {explicit_voxel, off}) {
+    ScanScale scale = first;
+    DensityController controller(first, settings);
+    EXPECT_EQ(feed(controller, scale, 1.0, 10 * kWindow), 0);
+    EXPECT_DOUBLE_EQ(scale.registration_voxel, first.registration_voxel);
+  }
+}
+
+TEST(DensityController, RestartIgnoresAWindowAgain) {
+  const ScanScale first;
+  ScanScale scale = first;
+  DensityController controller(first, OdometrySettings{});
+  feed(controller, scale, 0.004, kWindow + 2);
+  controller.restart();  // a map reset: the partial window and the next kWindow registrations do not count
+  EXPECT_EQ(feed(controller, scale, 0.05, kWindow), 0);
+  EXPECT_EQ(feed(controller, scale, 0.05, kWindow), 1);
 }
 
 }  // namespace

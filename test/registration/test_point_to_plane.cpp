@@ -200,3 +200,65 @@ TEST(WeightedPointToPlane, NoUsableTermGivesIdentity) {
 
 }  // namespace
 }  // namespace swicp::test
+
+namespace swicp::test {
+namespace {
+
+/// Root-mean-square error of the translation over `draws` solves of the room with Gaussian noise of
+/// `noise` m along each normal, and the mean predicted translation_sigma. Half the terms weigh 0.2, so
+/// the prediction cannot lean on the weights being inverse variances.
+std::pair<double, double> scatterAndPrediction(double noise, int draws) {
+  const MapCloud room = roomScene();
+  std::vector<float> target, normals, weights;
+  for (std::size_t i = 0; i < room.size(); ++i) {
+    const auto& q = room[i];
+    target.insert(target.end(), {q.x, q.y, q.z});
+    normals.insert(normals.end(), {q.normal_x, q.normal_y, q.normal_z});
+    weights.push_back(i % 2 == 0 ? 1.0F : 0.2F);
+  }
+  std::mt19937 rng(5);
+  std::normal_distribution<float> gauss(0.0F, static_cast<float>(noise));
+  double squared_error = 0.0;
+  double predicted = 0.0;
+  for (int d = 0; d < draws; ++d) {
+    std::vector<float> source = target;
+    for (std::size_t i = 0; i < room.size(); ++i) {
+      const float e = gauss(rng);
+      for (int k = 0; k < 3; ++k) source[3 * i + k] += e * normals[3 * i + k];
+    }
+    const registration::PointToPlaneTerms terms{room.size(), source.data(), target.data(), normals.data(),
+                                                weights.data()};
+    const auto solution = registration::solvePointToPlane(terms, {});
+    // The translation the solver estimates is the weighted centroid's displacement.
+    squared_error += (solution.increment * solution.centroid - solution.centroid).squaredNorm();
+    predicted += solution.translation_sigma;
+  }
+  return {std::sqrt(squared_error / draws), predicted / draws};
+}
+
+// The predicted 1-sigma translation error is what is used to choose the point density
+// (odometry.target_precision), so it has to match the actual scatter: over 300 noise draws the RMS error
+// is known to about 2.5 % (900 squared components), the prediction is held to 10 %.
+TEST(PointToPlaneSolver, PredictedTranslationSigmaMatchesTheScatterOfNoisySolves) {
+  for (const double noise : {0.005, 0.03}) {
+    const auto [scatter, predicted] = scatterAndPrediction(noise, 300);
+    EXPECT_NEAR(predicted / scatter, 1.0, 0.1)
+        << "noise " << noise << " m: scatter " << scatter << " m, predicted " << predicted << " m";
+  }
+}
+
+TEST(PointToPlaneSolver, TranslationSigmaIsInfiniteWhenADirectionIsUnconstrained) {
+  // One plane: translation within it is free.
+  std::vector<float> source, target, normals;
+  for (int i = 0; i < 50; ++i) {
+    const float x = static_cast<float>(i % 7), y = static_cast<float>(i / 7);
+    target.insert(target.end(), {x, y, 0.0F});
+    source.insert(source.end(), {x, y, 0.01F});
+    normals.insert(normals.end(), {0.0F, 0.0F, 1.0F});
+  }
+  const registration::PointToPlaneTerms terms{50, source.data(), target.data(), normals.data(), nullptr};
+  EXPECT_TRUE(std::isinf(registration::solvePointToPlane(terms, {}).translation_sigma));
+}
+
+}  // namespace
+}  // namespace swicp::test

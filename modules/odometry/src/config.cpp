@@ -32,6 +32,10 @@ const KeyTable<OdometrySettings>& odometryTable() {
              "auto sizes: a first scan whose 90th-percentile range is below this (m) gets proportionally finer voxels");
     t.number("auto_min_points", &O::auto_min_points, 6, 1e6,
              "auto sizes: voxels shrink further until the registration subset keeps at least this many points");
+    t.number("target_precision", &O::target_precision, 0.0, 1.0,
+             "auto sizes: while the median predicted 1-sigma translation error of 5 registrations (frames.csv "
+             "translation_sigma_m) exceeds this (m), both voxels step finer by sqrt(2), at most twice (about 4x "
+             "the points); below half of it they step back (0 = the first scan's sizes throughout)");
     t.flag("deskew", &O::deskew, "motion-compensate scans that have per-point times (constant velocity)");
     t.flag("azimuth_times", &O::azimuth_times,
            "scans without per-point times: stamp each return by its azimuth as a spinning LiDAR fires (one "

@@ -129,6 +129,7 @@ void OdometryPipeline::resolveScale(const Cloud& scan) {
   // An empty or tiny first scan says nothing about the scene: decide on the next one.
   if (scale.registration_points < static_cast<std::size_t>(o.min_points)) return;
   scale_ = scale;
+  density_.emplace(scale, o);
   if (o.elevation_calibration != ElevationCalibration::off) {
     elevation_.emplace(ElevationCalibrator::Settings{
         o.elevation_calibration, o.elevation_calibration_baseline, o.elevation_calibration_max_sigma,
@@ -136,6 +137,19 @@ void OdometryPipeline::resolveScale(const Cloud& scan) {
   }
   threshold_ =
       AdaptiveThreshold(scale.initial_threshold, o.min_threshold, o.max_threshold, o.min_motion, rotationLever());
+}
+
+void OdometryPipeline::observeElevation(const Subsets& subsets) {
+  // The calibrator's pair measurement was made for the first scan's sizes; after the density controller
+  // refined them, it is given subsets at those sizes again (the elevation estimate moved by 0.03 deg on
+  // an ideal simulated sensor otherwise).
+  const ScanScale& first = density_->first();
+  if (scale_->registration_voxel == first.registration_voxel) {
+    elevation_->observe(subsets.map_points, subsets.source, pose_);
+    return;
+  }
+  const Cloud map_points = voxelDownsample(subsets.map_points, first.map_voxel);
+  elevation_->observe(map_points, voxelDownsample(map_points, first.registration_voxel), pose_);
 }
 
 double OdometryPipeline::verticalCorrection() const {
@@ -155,6 +169,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   const Eigen::Isometry3d prediction = pose_ * predicted_motion;
   const Subsets subsets = preprocess(scan, predicted_motion);
   result.points_used = subsets.source.size();
+  if (scale_) result.registration_voxel = scale_->registration_voxel;
   result.threshold = threshold_.value();
 
   Registration outcome;
@@ -175,14 +190,17 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   if (!result.fallback) {
     // The model error is measured against the guess ICP started from (the startup search's offset).
     const bool velocity_was_known = velocity_known_;
-    if (registered) accept(outcome.pose, outcome.start);
+    if (registered) {
+      accept(outcome.pose, outcome.start);
+      if (density_) density_->observe(result.translation_sigma, *scale_);  // for the next frame
+    }
     pose_ = outcome.pose;
     last_registered_ = pose_;
     consecutive_failures_ = 0;
     updateMap(subsets.map_points, pose_, frame);
     if (!deskewing_) rememberUndeskewed(subsets.map_points, frame);
     if (velocity_known_ && !velocity_was_known) redeskewStartupFrames();
-    if (elevation_) elevation_->observe(subsets.map_points, subsets.source, pose_);
+    if (elevation_) observeElevation(subsets);
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
     ++consecutive_failures_;
@@ -190,6 +208,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
     const bool give_up = consecutive_failures_ >= config_.odometry.reset_after_failures || beyondMapReach(pose_);
     if (give_up && enough_points) {
       resetMap();
+      if (density_) density_->restart();
       last_registered_ = pose_;
       result.map_reset = true;
       updateMap(subsets.map_points, pose_, frame);
@@ -317,6 +336,7 @@ OdometryPipeline::Registration OdometryPipeline::registerFrom(const Cloud& sourc
   // the largest (the threshold set in the constructor), and says so.
   result.degenerate = report.degenerate;
   result.rms_residual = std::isfinite(report.rms_residual) ? report.rms_residual : 0.0;
+  result.translation_sigma = report.translation_sigma;
   if (weights_) result.category_weight_mass = weights_->lastCategoryMass();
 
   Eigen::Isometry3d registered(icp_.getFinalTransformation().cast<double>());

@@ -43,6 +43,12 @@ void stepFiner(ScanScale& scale, bool map_auto) {
   scale.registration_voxel = std::max(finer, scale.map_voxel);
 }
 
+/// One step coarser, undoing stepFiner, never beyond the first scan's sizes.
+void stepCoarser(ScanScale& scale, const ScanScale& first, bool map_auto) {
+  scale.registration_voxel = std::min(first.registration_voxel, scale.registration_voxel * std::sqrt(2.0));
+  if (map_auto) scale.map_voxel = std::min(first.map_voxel, scale.map_voxel * std::sqrt(2.0));
+}
+
 /// Finer voxels until the registration subset keeps auto_min_points (or the scan has no more to give).
 void refineUntilEnoughPoints(ScanScale& scale, const Cloud& scan, const OdometrySettings& o) {
   const auto wanted = static_cast<std::size_t>(o.auto_min_points);
@@ -68,6 +74,42 @@ ScanScale chooseScanScale(const Cloud& scan, const OdometrySettings& o) {
   scale.registration_points = registrationPoints(scan, o, scale.map_voxel, scale.registration_voxel);
   if (!o.registration_voxel_size) refineUntilEnoughPoints(scale, scan, o);
   return scale;
+}
+
+DensityController::DensityController(const ScanScale& first, const OdometrySettings& settings)
+    : first_(first),
+      target_(settings.target_precision),
+      map_auto_(!settings.map_voxel_size),
+      registration_auto_(!settings.registration_voxel_size) {
+  window_.reserve(kWindow);
+}
+
+void DensityController::restart() {
+  warm_up_ = kWindow;
+  window_.clear();
+}
+
+bool DensityController::observe(double translation_sigma, ScanScale& scale) {
+  if (!(target_ > 0.0) || !registration_auto_ || std::isnan(translation_sigma)) return false;
+  if (warm_up_ > 0) {
+    --warm_up_;
+    return false;
+  }
+  window_.push_back(translation_sigma);
+  if (window_.size() < kWindow) return false;
+  const auto middle = window_.begin() + kWindow / 2;
+  std::nth_element(window_.begin(), middle, window_.end());
+  const double median = *middle;
+  window_.clear();
+  const double before = scale.registration_voxel;
+  if (median > target_ && finer_steps_ < kMaxFinerSteps && scale.registration_voxel > kMinVoxel) {
+    stepFiner(scale, map_auto_);
+    ++finer_steps_;
+  } else if (median < 0.5 * target_ && finer_steps_ > 0) {
+    stepCoarser(scale, first_, map_auto_);
+    --finer_steps_;
+  }
+  return scale.registration_voxel != before;
 }
 
 }  // namespace swicp::odometry

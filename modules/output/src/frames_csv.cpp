@@ -18,7 +18,7 @@ void FramesCsvWriter::open(const std::filesystem::path& file, std::vector<std::s
   for (const auto name : kCategoryNames) header << ",weight_" << name;
   header << ",runtime_ms,fallback,fallback_reason,degenerate,map_reset,threshold_m,rms_residual_m,eigen_ratio,cpu_ms,"
             "recovered,hypothesis,elevation_applied_deg,elevation_estimate_deg,elevation_sigma_deg,elevation_spread_"
-            "deg,elevation_pairs";
+            "deg,elevation_pairs,translation_sigma_m,registration_voxel_m";
   for (const auto& name : state_names_) header << ',' << name;
   out_.append(header.str());
 }
@@ -37,6 +37,7 @@ void FramesCsvWriter::append(const FrameResult& r) {
   const ElevationBiasEstimate& e = r.elevation;
   row << ',' << finite(e.applied_deg) << ',' << finite(e.estimate_deg) << ',' << finite(e.sigma_deg) << ','
       << finite(e.spread_deg) << ',' << e.pairs;
+  row << ',' << r.translation_sigma << ',' << r.registration_voxel;  // sigma: inf where a direction is free
   // The state columns by name: a value the frame did not report leaves its cell empty.
   for (const auto& name : state_names_) {
     row << ',';

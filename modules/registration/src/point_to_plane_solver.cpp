@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -45,12 +46,13 @@ std::vector<Term> usableTerms(const PointToPlaneTerms& in) {
 struct LinearSystem {
   Matrix6d H = Matrix6d::Zero();
   Vector6d g = Vector6d::Zero();
+  Matrix6d scores = Matrix6d::Zero();  // Σ (w r)² J Jᵀ, when asked for
   double cost = 0.0;
 };
 
 // J = [((D p − c) × n)/L ; n], r = nᵀ(D p − q); H = Σ w J Jᵀ, g = Σ w J r.
-LinearSystem buildSystem(const std::vector<Term>& terms, const Eigen::Isometry3d& D, const Eigen::Vector3d& c,
-                         double L) {
+LinearSystem buildSystem(const std::vector<Term>& terms, const Eigen::Isometry3d& D, const Eigen::Vector3d& c, double L,
+                         bool with_scores) {
   LinearSystem s;
   Vector6d J;
   for (const Term& t : terms) {
@@ -61,9 +63,25 @@ LinearSystem buildSystem(const std::vector<Term>& terms, const Eigen::Isometry3d
     s.H.selfadjointView<Eigen::Upper>().rankUpdate(J, t.w);
     s.g.noalias() += (t.w * r) * J;
     s.cost += t.w * r * r;
+    if (with_scores) s.scores.selfadjointView<Eigen::Upper>().rankUpdate(J, (t.w * r) * (t.w * r));
   }
   s.H = s.H.selfadjointView<Eigen::Upper>();
+  s.scores = s.scores.selfadjointView<Eigen::Upper>();
   return s;
+}
+
+// PointToPlaneSolution::translation_sigma from the system at the correspondences: the sandwich
+// H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, because the weights (class, label, Huber) are not inverse variances, and
+// the root of the trace of its translation block.
+double translationSigma(const LinearSystem& s) {
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(s.H);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(5))) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const Matrix6d inverse =
+      eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  const Matrix6d covariance = inverse * s.scores * inverse;
+  return std::sqrt(std::max(0.0, covariance.bottomRightCorner<3, 3>().trace()));
 }
 
 double costAt(const std::vector<Term>& terms, const Eigen::Isometry3d& D) {
@@ -143,8 +161,11 @@ PointToPlaneSolution solvePointToPlane(const PointToPlaneTerms& input, const Poi
   bool first = true;
   for (int it = 0; it < std::max(options.max_iterations, 1); ++it) {
     const Eigen::Vector3d c = D * centroid;
-    const LinearSystem s = buildSystem(terms, D, c, L);
-    if (first) out.initial_cost = s.cost;
+    const LinearSystem s = buildSystem(terms, D, c, L, first);
+    if (first) {
+      out.initial_cost = s.cost;
+      out.translation_sigma = translationSigma(s);
+    }
     first = false;
     const Vector6d x = solveStep(s, lambda, options.degeneracy_ratio, out);
     out.iterations = it + 1;

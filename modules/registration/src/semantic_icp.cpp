@@ -287,6 +287,7 @@ bool SemanticICP<PointSource>::solve(const Workspace& ws, Eigen::Isometry3d& pos
   report_.lever_arm = solution.lever_arm;
   report_.weight_sum = solution.weight_sum;
   report_.rms_residual = solution.weight_sum > 0.0 ? std::sqrt(solution.initial_cost / solution.weight_sum) : 0.0;
+  report_.translation_sigma = solution.translation_sigma;
 
   pose = solution.increment * pose;
   this->transformation_ = solution.increment.matrix().template cast<float>();

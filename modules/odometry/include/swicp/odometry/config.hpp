@@ -27,12 +27,13 @@ struct OdometrySettings {
   double max_range = 100.0;                       // m; also the scale of the rotation error in the adaptive threshold
   std::optional<double> map_voxel_size;           // m; voxel of the subset inserted into the map (auto)
   std::optional<double> registration_voxel_size;  // m; voxel of the coarser subset that is registered (auto)
-  double auto_reference_range = 20.0;      // m; scans whose 90th-percentile range is below this get finer auto voxels
-  int auto_min_points = 1200;              // auto voxels shrink until the registration subset has this many points
-  bool deskew = true;                      // motion-compensate when the scan has per-point times
-  bool azimuth_times = false;              // scans without times: derive them from the azimuth (spinning LiDAR)
-  double scan_period = 0.1;                // s; sweep duration, used when the sequence has no times
-  double deskew_reference = 0.0;           // fraction of the sweep at which the frame's pose is defined
+  double auto_reference_range = 20.0;  // m; scans whose 90th-percentile range is below this get finer auto voxels
+  int auto_min_points = 1200;          // auto voxels shrink until the registration subset has this many points
+  double target_precision = 0.008;     // m; auto voxels step finer while registrations predict a worse 1-σ (0 = off)
+  bool deskew = true;                  // motion-compensate when the scan has per-point times
+  bool azimuth_times = false;          // scans without times: derive them from the azimuth (spinning LiDAR)
+  double scan_period = 0.1;            // s; sweep duration, used when the sequence has no times
+  double deskew_reference = 0.0;       // fraction of the sweep at which the frame's pose is defined
   double vertical_angle_correction = 0.0;  // deg; raises every return's elevation (KITTI HDL-64E: 0.205)
   ElevationCalibration elevation_calibration =
       ElevationCalibration::automatic;            // online bias estimate, added to the above

@@ -42,8 +42,9 @@ struct ElevationBiasEstimate {
 
 struct FrameResult {
   std::size_t frame = 0;
-  std::size_t points_in = 0;    // returns in the file
-  std::size_t points_used = 0;  // points handed to the registration
+  std::size_t points_in = 0;        // returns in the file
+  std::size_t points_used = 0;      // points handed to the registration
+  double registration_voxel = 0.0;  // m; the voxel they were taken with (0 before the sizes are resolved)
   std::size_t correspondences = 0;
   int iterations = 0;
   std::array<double, kCategoryCount> category_weight_mass{};  // Σ final weight per scan-label category
@@ -52,11 +53,12 @@ struct FrameResult {
   bool fallback = false;
   FallbackReason reason = FallbackReason::none;
   bool degenerate = false;
-  bool map_reset = false;     // the map was restarted from this frame
-  double threshold = 0.0;     // correspondence distance used (m)
-  double rms_residual = 0.0;  // m
-  double eigen_ratio = 0.0;   // smallest / largest eigenvalue of the last ICP system (conditioning)
-  bool recovered = false;     // accepted from a hypothesis other than the prediction (recovery_search.cpp)
+  bool map_reset = false;          // the map was restarted from this frame
+  double threshold = 0.0;          // correspondence distance used (m)
+  double rms_residual = 0.0;       // m
+  double eigen_ratio = 0.0;        // smallest / largest eigenvalue of the last ICP system (conditioning)
+  double translation_sigma = 0.0;  // predicted 1-σ translation error of that system (m; RegistrationReport)
+  bool recovered = false;          // accepted from a hypothesis other than the prediction (recovery_search.cpp)
   std::string hypothesis =
       "prediction";    // where the accepted ICP started: prediction, zero_motion, yaw+20, forward_1.5, ...
   std::string detail;  // the registration's own failure message, when it gave one

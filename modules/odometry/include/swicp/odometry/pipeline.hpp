@@ -141,6 +141,8 @@ class OdometryPipeline {
   [[nodiscard]] FallbackReason check(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction,
                                      std::size_t source_size, bool converged, const FrameResult& result) const;
   void accept(const Eigen::Isometry3d& registered, const Eigen::Isometry3d& prediction);
+  /// elevation_->observe() with subsets at the first scan's sizes, whatever the density controller chose.
+  void observeElevation(const Subsets& subsets);
   void updateMap(const Cloud& map_points, const Eigen::Isometry3d& pose, std::size_t frame);
   void resetMap();
   /// Timed scans inserted before any velocity was known went into the map distorted; once it is known
@@ -177,10 +179,11 @@ class OdometryPipeline {
     std::size_t frame;
     double time;  // s after the sweep start to de-skew to
   };
-  std::vector<InsertedFrame> undeskewed_;  // see rememberUndeskewed()
-  double inlier_ratio_average_ = 0.0;      // exponential average over accepted frames (0: none yet)
-  double rms_average_ = 0.0;               // likewise for the rms point-to-plane residual
-  std::optional<ScanScale> scale_;         // resolved sizes, from the first usable scan
+  std::vector<InsertedFrame> undeskewed_;     // see rememberUndeskewed()
+  double inlier_ratio_average_ = 0.0;         // exponential average over accepted frames (0: none yet)
+  double rms_average_ = 0.0;                  // likewise for the rms point-to-plane residual
+  std::optional<ScanScale> scale_;            // resolved sizes, from the first usable scan
+  std::optional<DensityController> density_;  // refines scale_ by odometry.target_precision, once resolved
   bool started_ = false;
 };
 

@@ -49,7 +49,11 @@ struct PointToPlaneSolution {
   double weight_sum = 0.0;
   double initial_cost = 0.0;  ///< Σ w r² before the increment
   double final_cost = 0.0;    ///< Σ w r² after the increment
-  double lever_arm = 1.0;     ///< L in metres
+  /// Predicted 1-σ error of the translation at the given correspondences (m): the root of the trace of
+  /// the translation block of H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, residuals taken as independent. Infinite when H is
+  /// singular.
+  double translation_sigma = 0.0;
+  double lever_arm = 1.0;  ///< L in metres
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
 };
 

@@ -69,7 +69,9 @@ struct RegistrationReport {
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();  ///< ascending
   std::array<bool, 6> constrained_directions{};  ///< per eigenvalue: updated (true) or held
   double rms_residual = 0.0;                     ///< sqrt(Σ w r² / Σ w) of the last iteration's correspondences
-  std::string weight_error;                      ///< the weight function's message when it failed
+  /// Predicted 1-σ error of the translation (m) at the last iteration's correspondences (PointToPlaneSolution).
+  double translation_sigma = 0.0;
+  std::string weight_error;  ///< the weight function's message when it failed
   // Extensions beyond the shared contract:
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  ///< columns
   double lever_arm = 1.0;   ///< L (m) scaling the rotation parameters

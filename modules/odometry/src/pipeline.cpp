@@ -190,10 +190,7 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
   if (!result.fallback) {
     // The model error is measured against the guess ICP started from (the startup search's offset).
     const bool velocity_was_known = velocity_known_;
-    if (registered) {
-      accept(outcome.pose, outcome.start);
-      if (density_) density_->observe(result.translation_sigma, *scale_);  // for the next frame
-    }
+    if (registered) accept(outcome.pose, outcome.start);
     pose_ = outcome.pose;
     last_registered_ = pose_;
     consecutive_failures_ = 0;
@@ -201,6 +198,9 @@ FrameResult OdometryPipeline::process(const Cloud& scan, std::size_t frame) {
     if (!deskewing_) rememberUndeskewed(subsets.map_points, frame);
     if (velocity_known_ && !velocity_was_known) redeskewStartupFrames();
     if (elevation_) observeElevation(subsets);
+    // For the next frame, after everything that used this frame's sizes. A degenerate system's σ
+    // includes the directions the solver held, so it says nothing about the point density.
+    if (registered && density_ && !result.degenerate) density_->observe(result.translation_sigma, *scale_);
   } else {
     pose_ = outcome.pose;  // the prediction; the velocity is unchanged since prediction = previous · motion
     ++consecutive_failures_;

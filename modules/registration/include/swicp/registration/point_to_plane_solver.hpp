@@ -49,9 +49,10 @@ struct PointToPlaneSolution {
   double weight_sum = 0.0;
   double initial_cost = 0.0;  ///< Σ w r² before the increment
   double final_cost = 0.0;    ///< Σ w r² after the increment
-  /// Predicted 1-σ error of the translation at the given correspondences (m): the root of the trace of
-  /// the translation block of H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, residuals taken as independent. Infinite when H is
-  /// singular.
+  /// Predicted 1-σ error of the translation at the given correspondences (m), as the displacement of
+  /// the source's weighted centroid (the solver's translation parameter, not the sensor origin): the
+  /// root of the trace of the translation block of H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, residuals taken as
+  /// independent. Infinite when H is singular.
   double translation_sigma = 0.0;
   double lever_arm = 1.0;  ///< L in metres
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();

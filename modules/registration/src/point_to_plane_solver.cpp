@@ -70,17 +70,14 @@ LinearSystem buildSystem(const std::vector<Term>& terms, const Eigen::Isometry3d
   return s;
 }
 
-// PointToPlaneSolution::translation_sigma from the system at the correspondences: the sandwich
-// H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, because the weights (class, label, Huber) are not inverse variances, and
-// the root of the trace of its translation block.
-double translationSigma(const LinearSystem& s) {
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(s.H);
-  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(5))) {
-    return std::numeric_limits<double>::infinity();
-  }
-  const Matrix6d inverse =
-      eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
-  const Matrix6d covariance = inverse * s.scores * inverse;
+// PointToPlaneSolution::translation_sigma from the scores of the system whose eigen-decomposition
+// solveStep() left in `out`: the sandwich H⁻¹ (Σ (w r)² J Jᵀ) H⁻¹, because the weights (class, label,
+// Huber) are not inverse variances, and the root of the trace of its translation block.
+double translationSigma(const Matrix6d& scores, const PointToPlaneSolution& out) {
+  const Vector6d& ev = out.eigenvalues;
+  if (!(ev(0) > 1e-12 * ev(5))) return std::numeric_limits<double>::infinity();
+  const Matrix6d inverse = out.eigenvectors * ev.cwiseInverse().asDiagonal() * out.eigenvectors.transpose();
+  const Matrix6d covariance = inverse * scores * inverse;
   return std::sqrt(std::max(0.0, covariance.bottomRightCorner<3, 3>().trace()));
 }
 
@@ -162,12 +159,12 @@ PointToPlaneSolution solvePointToPlane(const PointToPlaneTerms& input, const Poi
   for (int it = 0; it < std::max(options.max_iterations, 1); ++it) {
     const Eigen::Vector3d c = D * centroid;
     const LinearSystem s = buildSystem(terms, D, c, L, first);
+    const Vector6d x = solveStep(s, lambda, options.degeneracy_ratio, out);
     if (first) {
       out.initial_cost = s.cost;
-      out.translation_sigma = translationSigma(s);
+      out.translation_sigma = translationSigma(s.scores, out);
     }
     first = false;
-    const Vector6d x = solveStep(s, lambda, options.degeneracy_ratio, out);
     out.iterations = it + 1;
     if (!x.allFinite()) break;
     const Eigen::Isometry3d candidate = stepTransform(x, c, L) * D;

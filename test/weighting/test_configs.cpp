@@ -134,7 +134,9 @@ TEST(ShippedConfigs, MapAwarePresetClearsDynamicTrailsAndKeepsParkedCarsSoft) {
   EXPECT_EQ(weightOf(map_aware, 252), 0.0F);      // a moving car in the scan
   EXPECT_GT(weightOf(map_aware, 10), 0.0F);       // a parked car: intermediate
   EXPECT_LT(weightOf(map_aware, 10), weightOf(map_aware, 50));
-  EXPECT_FLOAT_EQ(weightOf(map_aware, 70), weightOf(preset_c, 70));  // agreeing labels: preset C's weight
+  // Vegetation and road as buildings: down-weighting static classes cost drift on the training seeds.
+  EXPECT_FLOAT_EQ(weightOf(map_aware, 70), weightOf(map_aware, 50));
+  EXPECT_FLOAT_EQ(weightOf(map_aware, 40), weightOf(map_aware, 50));
 }
 
 }  // namespace

@@ -377,7 +377,9 @@ std::uint64_t folderHash(const fs::path& dir) {
 
 // The hashes pin the output of the simulator at commit 90fb46f (before platforms and --rate existed),
 // computed from that build's swicp_simulate with the same options (--labels gt --sensor vlp32 --seed 5;
-// urban with --skew). The car at 10 Hz must keep writing exactly those bytes.
+// urban with --skew). The car at 10 Hz must keep writing exactly those bytes. The off-road hash was
+// re-pinned once, when the ground around flat zones was graded (2026-12-22): the earlier hash held up
+// to that change, which alters the ground and nothing of the platforms.
 TEST(SimPlatforms, CarAtTenHertzWritesTheBytesOfThePrePlatformSimulator) {
   struct Case {
     std::string scenario;
@@ -385,7 +387,7 @@ TEST(SimPlatforms, CarAtTenHertzWritesTheBytesOfThePrePlatformSimulator) {
     bool skew;
     std::uint64_t hash;
   };
-  const Case cases[] = {{"urban", 3, true, 0x51f69c0b53a387f8ULL}, {"offroad", 2, false, 0x611d701715009ad3ULL}};
+  const Case cases[] = {{"urban", 3, true, 0x51f69c0b53a387f8ULL}, {"offroad", 2, false, 0x846a337dd13ae016ULL}};
   for (const auto& c : cases) {
     SimOptions o = smallOptions(c.scenario, "vlp32", c.frames, 5);
     o.skew = c.skew;

@@ -257,19 +257,12 @@ TEST(SimScan, OffroadEgoPitchesAndRolls) {
   EXPECT_GT(max_roll * 180.0 / M_PI, 1.0);
 }
 
-/// True inside a zone that is laid flat (a concrete pad, a pond): its surface is not the trail's.
-bool inFlatZone(const Scene& scene, const Eigen::Vector2d& p) {
-  for (const GroundZone& z : scene.ground->zones())
-    if (z.flat && (p - z.center).norm() < z.radius) return true;
-  return false;
-}
-
 /// Heights under one wheel track, 0.8 m left (`side` +1) or right (-1) of the ego's line, every 5 cm,
-/// and whether each sample lies in a flat zone.
+/// and whether each sample lies in a flat zone or on the shoulder graded to it.
 struct WheelTrack {
   static constexpr double kStep = 0.05;
   std::vector<double> z;
-  std::vector<bool> flat;
+  std::vector<bool> levelled;
 };
 
 WheelTrack wheelTrack(const Scene& scene, double side) {
@@ -278,13 +271,13 @@ WheelTrack wheelTrack(const Scene& scene, double side) {
   for (double s = 0.0; s < path.length(); s += WheelTrack::kStep) {
     const Eigen::Vector2d p = path.offsetPoint(s, scene.ego_lateral + 0.8 * side);
     track.z.push_back(scene.ground->surfaceHeight(p.x(), p.y()));
-    track.flat.push_back(inFlatZone(scene, p));
+    track.levelled.push_back(scene.ground->levelled(p.x(), p.y()));
   }
   return track;
 }
 
 /// ISO 8608's unevenness Gd(n0) (m^3, n0 = 0.1 cycles/m) of a track, from the second differences of its
-/// height at lag L, leaving out the differences with a sample in a flat zone. For ISO's profile model,
+/// height at lag L, leaving out the differences with a sample in a flat zone or its shoulder. For ISO's profile model,
 /// G(n) = Gd(n0) (n0 / n)^2, the mean square of z(s+L) - 2 z(s) + z(s-L) is 4 pi^2 L Gd(n0) n0^2 whatever
 /// L is. A linear trend drops out of it; the hills' curvature does not, and adds more at longer lags.
 double unevenness(const WheelTrack& track, double lag) {
@@ -293,7 +286,7 @@ double unevenness(const WheelTrack& track, double lag) {
   double sum = 0.0;
   std::size_t count = 0;
   for (std::size_t i = k; i + k < z.size(); ++i) {
-    if (track.flat[i - k] || track.flat[i] || track.flat[i + k]) continue;
+    if (track.levelled[i - k] || track.levelled[i] || track.levelled[i + k]) continue;
     sum += std::pow(z[i + k] - 2.0 * z[i] + z[i - k], 2.0);
     ++count;
   }
@@ -308,9 +301,9 @@ double unevenness(const WheelTrack& track, double lag) {
 // simulated trails measure class C to D (the ten held-out seeds 501-510: 0.28e-3 to 0.96e-3, median
 // 0.54e-3 m^3; this seed 0.20e-3 to 0.66e-3) and the city's carriageway class A to the bottom of B
 // (1e-6 to 37e-6, potholes). The test holds the trail beyond class B and within D, the street within B;
-// a trail without hummocks, ruts and puddles measures 2e-6 to 127e-6 and fails it. Flat zones are left
-// out: where the winding trail runs into a concrete pad or a pond, the zone's level makes a cliff
-// (docs/results.md, section 12).
+// a trail without hummocks, ruts and puddles measures 2e-6 to 127e-6 and fails it. Flat zones (a concrete
+// pad or a pond the winding trail runs into) and the shoulders graded to them are left out: earthworks,
+// not the trail's roughness (with the shoulders, up to 1.2e-3 on this seed).
 TEST(SimScan, OffroadTrailIsRougherThanAGoodPavedRoadByIso8608) {
   const Simulator offroad(smallOptions("offroad", "os1-64", 400));
   const Simulator urban(smallOptions("urban", "hdl64", 400));
@@ -326,6 +319,36 @@ TEST(SimScan, OffroadTrailIsRougherThanAGoodPavedRoadByIso8608) {
       EXPECT_LT(trail, 2048e-6) << "side " << side << ", lag " << lag;
       EXPECT_LT(street, 128e-6) << "side " << side << ", lag " << lag;
     }
+  }
+}
+
+// A level pad or pond on a slope used to meet the ground around it at a cliff (up to 0.7 m where seed
+// 3's trail ran into a pad); the ground is now graded to the zone's level. What remains at the rim is
+// the surroundings' own relief (hummocks up to 0.12 m, ruts), below the 0.2 m the test allows; the old
+// ground steps 0.2-1.1 m at the rims of every one of these seeds' zones.
+TEST(SimScan, OffroadGroundMeetsFlatZonesWithoutACliff) {
+  for (const std::uint64_t seed : {1U, 3U}) {
+    SimOptions options = smallOptions("offroad", "os1-64", 400);
+    options.seed = seed;
+    const Simulator sim(options);
+    const auto& ground = *sim.scene().ground;
+    std::size_t zones = 0;
+    for (const GroundZone& z : ground.zones()) {
+      if (!z.flat) continue;
+      ++zones;
+      double worst = 0.0;
+      for (int k = 0; k < 180; ++k) {
+        const double a = 2.0 * std::numbers::pi * k / 180.0;
+        const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+        const Eigen::Vector2d in = z.center + (z.radius - 0.02) * dir, out = z.center + (z.radius + 0.02) * dir;
+        worst =
+            std::max(worst, std::fabs(ground.surfaceHeight(out.x(), out.y()) - ground.surfaceHeight(in.x(), in.y())));
+      }
+      std::cout << "seed " << seed << ", zone at (" << z.center.transpose() << "): largest step at the rim " << worst
+                << " m\n";
+      EXPECT_LT(worst, 0.2) << "seed " << seed << ", zone at " << z.center.transpose();
+    }
+    EXPECT_GT(zones, 0U) << "seed " << seed;
   }
 }
 

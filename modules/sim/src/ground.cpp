@@ -69,13 +69,43 @@ double LayoutGround::pothole(double x, double y) const {
 bool LayoutGround::applyZone(double x, double y, double b, bool detail, Surface& s) const {
   for (const auto& z : zones_) {
     if ((Eigen::Vector2d(x, y) - z.center).squaredNorm() > z.radius * z.radius) continue;
-    s.height = z.flat ? z.level : b + (detail ? z.roughness * (2.0 * hash01(x, y, 0x21) - 1.0) : 0.0);
+    const double rough = detail ? z.roughness * (2.0 * hash01(x, y, 0x21) - 1.0) : 0.0;
+    s.height = z.flat ? z.level : b + rough + flatZoneShoulder(x, y, b);
     s.grass = 0.0;
     s.label = z.label;
     s.reflectivity = z.reflectivity;
     return true;
   }
+  s.height += flatZoneShoulder(x, y, b);
   return false;
+}
+
+const GroundZone* LayoutGround::gradingZone(double x, double y, double b, double& share) const {
+  // A level pad or pond on a slope is cut into the hill on one side and built up on the other; the
+  // ground around it is graded to its level, over a shoulder at least 1 m wide and 6 times the height
+  // it makes up (a 1:6 grade, 9.5 degrees on average: a vehicle drives it). Without this the ground met
+  // the level at a cliff, up to 0.7 m where a trail ran in.
+  constexpr double kGrade = 6.0, kMinShoulder = 1.0;
+  for (const auto& z : zones_) {
+    if (!z.flat) continue;
+    const double width = std::max(kMinShoulder, kGrade * std::fabs(z.level - b));
+    const double beyond = (Eigen::Vector2d(x, y) - z.center).norm() - z.radius;
+    if (beyond >= width) continue;
+    share = 1.0 - smoothstep(0.0, width, beyond);
+    return &z;
+  }
+  return nullptr;
+}
+
+double LayoutGround::flatZoneShoulder(double x, double y, double b) const {
+  double share = 0.0;
+  const GroundZone* zone = gradingZone(x, y, b, share);
+  return zone != nullptr ? share * (zone->level - b) : 0.0;
+}
+
+bool LayoutGround::levelled(double x, double y) const {
+  double share = 0.0;
+  return gradingZone(x, y, baseHeight(x, y), share) != nullptr;
 }
 
 LayoutGround::Surface LayoutGround::urban(double x, double y, const RoadQuery& q, double b, bool detail) const {

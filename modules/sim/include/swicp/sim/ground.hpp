@@ -34,6 +34,8 @@ class LayoutGround : public GroundSource {
   [[nodiscard]] double baseHeight(double x, double y) const;
   /// Ground height including curbs, camber and embankments but no roughness (object placement).
   [[nodiscard]] double surfaceHeight(double x, double y) const;
+  /// Inside a flat zone (pad, pond) or on the shoulder graded to its level: earthworks, not terrain.
+  [[nodiscard]] bool levelled(double x, double y) const;
 
   void fillChunk(double x0, double y0, double cell, int n, float* heights, float* grass, std::uint16_t* labels,
                  float* reflectivity) const override;
@@ -53,6 +55,11 @@ class LayoutGround : public GroundSource {
   [[nodiscard]] double hash01(double x, double y, std::uint64_t salt) const;
   [[nodiscard]] double pothole(double x, double y) const;
   bool applyZone(double x, double y, double b, bool detail, Surface& s) const;
+  /// The flat zone the ground at (x, y) with base height b is graded to, and the grading's share
+  /// (1 inside the zone and at its rim, falling to 0 across the shoulder); nullptr away from them all.
+  [[nodiscard]] const GroundZone* gradingZone(double x, double y, double b, double& share) const;
+  /// Height offset grading the ground outside a flat zone into its level (0 away from every zone).
+  [[nodiscard]] double flatZoneShoulder(double x, double y, double b) const;
 
   const RoadNetwork& roads_;
   GroundStyle style_;

@@ -324,8 +324,8 @@ TEST(SimScan, OffroadTrailIsRougherThanAGoodPavedRoadByIso8608) {
 
 // A level pad or pond on a slope used to meet the ground around it at a cliff (up to 0.7 m where seed
 // 3's trail ran into a pad); the ground is now graded to the zone's level. What remains at the rim is
-// the surroundings' own relief (hummocks up to 0.12 m, ruts), below the 0.2 m the test allows; the old
-// ground steps 0.2-1.1 m at the rims of every one of these seeds' zones.
+// the surroundings' own relief (hummocks, ruts: at most 0.16 m on these seeds), below the 0.2 m the
+// test allows; the old ground stepped 0.73-1.28 m at the rims of every one of these seeds' zones.
 TEST(SimScan, OffroadGroundMeetsFlatZonesWithoutACliff) {
   for (const std::uint64_t seed : {1U, 3U}) {
     SimOptions options = smallOptions("offroad", "os1-64", 400);

@@ -82,9 +82,12 @@ bool LayoutGround::applyZone(double x, double y, double b, bool detail, Surface&
 
 const GroundZone* LayoutGround::gradingZone(double x, double y, double b, double& share) const {
   // A level pad or pond on a slope is cut into the hill on one side and built up on the other; the
-  // ground around it is graded to its level, over a shoulder at least 1 m wide and 6 times the height
-  // it makes up (a 1:6 grade, 9.5 degrees on average: a vehicle drives it). Without this the ground met
-  // the level at a cliff, up to 0.7 m where a trail ran in.
+  // ground around it is graded to its level over a shoulder at least 1 m wide and 6 times the height it
+  // makes up at each point (about a 1:6 grade, 9.5 degrees: a vehicle drives it). Where the terrain
+  // itself falls away from the zone more steeply than 1:6, the height to make up grows as fast as the
+  // distance, so the grading reaches further, never ending in a step. Where two shoulders overlap the
+  // zone listed first wins. Without this the ground met the level at a cliff, up to 0.7 m where a
+  // trail ran in.
   constexpr double kGrade = 6.0, kMinShoulder = 1.0;
   for (const auto& z : zones_) {
     if (!z.flat) continue;

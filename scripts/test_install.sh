@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Packaging test (run by ctest as `install_and_examples`): install the build tree to a temporary
 # prefix, build both examples against that install only, and check that
-#  1. the out-of-tree planarity plugin loads by config and its weights reach the pipeline: with
+#  1. the out-of-tree verticality plugin loads by config and its weights reach the pipeline: with
 #     floor = 1 (the plugin returns exactly 1) the per-category weight mass in frames.csv equals the
-#     run without the stage; with floor = 0.05 it is strictly lower;
+#     run without the stage; with floor = 0.2 it is strictly lower;
 #  2. examples/pcl_registration recovers a known offset between two PCD files;
 #  3. the installed Python package (when built) imports from the prefix and runs the pipeline.
 # Usage: scripts/test_install.sh BUILD_DIR
@@ -22,21 +22,21 @@ for example in weight_plugin pcl_registration; do
   cmake --build "${WORK}/${example}" -j "$(nproc)" >"${WORK}/${example}.build.log" 2>&1 ||
     { cat "${WORK}/${example}.build.log"; exit 1; }
 done
-[ -f "${WORK}/weight_plugin/plugins/libswicp_plugin_planarity_weight.so" ] || { echo "plugin not built"; exit 1; }
+[ -f "${WORK}/weight_plugin/plugins/libswicp_plugin_verticality_weight.so" ] || { echo "plugin not built"; exit 1; }
 
 # --- 1. the out-of-tree plugin, driven by the installed runner --------------------------------------
 "${PREFIX}/bin/swicp_simulate" --scenario urban --frames 12 --sensor vlp32 --seed 11 --out "${WORK}/seq" >/dev/null
 base_cfg="${WORK}/base.ini"
 sed -e 's/^stages = .*/stages = stability, robust_kernel, semantic_compatibility/' \
-    -e '/^\[stage.planarity\]/,$d' "${ROOT}/examples/weight_plugin/planarity.ini" >"${base_cfg}"
+    -e '/^\[stage.verticality\]/,$d' "${ROOT}/examples/weight_plugin/verticality.ini" >"${base_cfg}"
 run() {  # run NAME CONFIG [extra args]
   local name="$1" cfg="$2"; shift 2
   SWICP_PLUGIN_PATH="${WORK}/weight_plugin/plugins" "${PREFIX}/bin/swicp_odometry" --sequence "${WORK}/seq" \
     --config "${cfg}" --output "${WORK}/out_${name}" --quiet "$@"
 }
 run base "${base_cfg}"
-run neutral "${ROOT}/examples/weight_plugin/planarity.ini" --set stage.planarity.floor=1
-run planarity "${ROOT}/examples/weight_plugin/planarity.ini"
+run neutral "${ROOT}/examples/weight_plugin/verticality.ini" --set stage.verticality.floor=1
+run verticality "${ROOT}/examples/weight_plugin/verticality.ini"
 
 # Sum of all weight_* columns over all frames.
 mass() {
@@ -47,13 +47,13 @@ weights() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i ~ /^weight_/) co
                      { line = ""; for (i = 1; i <= NF; ++i) if (i in cols) line = line $i ","; print line }' "$1/frames.csv"; }
 base_mass="$(mass "${WORK}/out_base")"
 neutral_mass="$(mass "${WORK}/out_neutral")"
-plugin_mass="$(mass "${WORK}/out_planarity")"
-echo "weight mass: without stage ${base_mass}, plugin floor=1 ${neutral_mass}, plugin floor=0.05 ${plugin_mass}"
+plugin_mass="$(mass "${WORK}/out_verticality")"
+echo "weight mass: without stage ${base_mass}, plugin floor=1 ${neutral_mass}, plugin floor=0.2 ${plugin_mass}"
 if ! diff <(weights "${WORK}/out_base") <(weights "${WORK}/out_neutral") >/dev/null; then
   echo "FAIL: a plugin returning 1 changed the weight mass"; exit 1
 fi
 awk -v b="${base_mass}" -v p="${plugin_mass}" 'BEGIN { exit !(b > 0 && p > 0 && p < 0.97 * b) }' ||
-  { echo "FAIL: the planarity weights were not applied (mass ${plugin_mass} vs ${base_mass})"; exit 1; }
+  { echo "FAIL: the verticality weights were not applied (mass ${plugin_mass} vs ${base_mass})"; exit 1; }
 
 # --- 2. the PCL example on two PCD files with a known 0.30 m / 0.20 m offset -------------------------
 write_pcd() {  # write_pcd FILE DX DY : three orthogonal planes (floor, two walls), 0.1 m grid

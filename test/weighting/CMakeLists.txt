@@ -19,7 +19,8 @@ swicp_test_plugin(test_bad_values 11 helper_plugins.cpp)
 swicp_test_plugin(test_throws 12 helper_plugins.cpp)
 
 set(builtin_plugins swicp_plugin_stability swicp_plugin_robust_kernel swicp_plugin_semantic_compatibility
-                    swicp_plugin_class_weight swicp_plugin_dynamic_filter)
+                    swicp_plugin_class_weight swicp_plugin_dynamic_filter swicp_plugin_adaptive_class_weight
+                    swicp_plugin_planarity)
 
 swicp_add_test(test_weighting
   SOURCES test_batch.cpp test_plugin_formulas.cpp test_loader.cpp test_pipeline.cpp test_helpers.cpp

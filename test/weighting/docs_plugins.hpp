@@ -9,8 +9,9 @@
 
 namespace swicp::test {
 
-inline constexpr std::array<const char*, 6> kBuiltinPlugins = {
-    "stability", "robust_kernel", "semantic_compatibility", "class_weight", "adaptive_class_weight", "dynamic_filter"};
+inline constexpr std::array<const char*, 7> kBuiltinPlugins = {
+    "stability",      "robust_kernel", "semantic_compatibility", "class_weight", "adaptive_class_weight",
+    "dynamic_filter", "planarity"};
 
 inline std::string renderBuiltinPluginDocs() {
   std::vector<std::shared_ptr<const PluginLibrary>> libraries;

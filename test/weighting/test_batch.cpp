@@ -26,6 +26,7 @@ void BatchData::add(const Correspondence& c) {
   residual_.push_back(c.residual);
   squared_distance_.push_back(c.residual * c.residual);
   observations_.push_back(c.observations);
+  planarity_.push_back(c.planarity);
 }
 
 swicp_weight_batch BatchData::view() const {
@@ -44,7 +45,7 @@ swicp_weight_batch BatchData::view() const {
   batch.residual = residual_.data();
   batch.squared_distance = squared_distance_.data();
   batch.target_observations = observations_.data();
-  batch.target_planarity = nullptr;
+  batch.target_planarity = without_planarity_ ? nullptr : planarity_.data();
   return batch;
 }
 

@@ -20,6 +20,7 @@ struct Correspondence {
   float residual = 0.0F;
   std::uint32_t observations = 10;
   std::array<float, 3> normal = {0.0F, 0.0F, 1.0F};
+  float planarity = 1.0F;
 };
 
 /// Owns the arrays a swicp_weight_batch points into.
@@ -32,12 +33,15 @@ class BatchData {
   [[nodiscard]] std::size_t size() const { return source_label_.size(); }
   /// The frame index and ICP iteration the batch claims (both 0 by default).
   void setFrame(std::uint64_t frame, std::uint32_t iteration = 0) { frame_ = frame, iteration_ = iteration; }
+  /// The batch of a host that has no planarity (the field is optional in the ABI).
+  void dropPlanarity() { without_planarity_ = true; }
 
  private:
   std::uint64_t frame_ = 0;
   std::uint32_t iteration_ = 0;
+  bool without_planarity_ = false;
   std::vector<float> source_xyz_, target_xyz_, normal_, source_probability_, target_probability_, residual_,
-      squared_distance_;
+      squared_distance_, planarity_;
   std::vector<std::uint32_t> source_label_, target_label_, observations_;
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include <cmath>
 
@@ -96,13 +97,32 @@ std::string settingsOf(const fs::path& file) {
   return out;
 }
 
+/// settingsOf(file) without the [stage.planarity] section and without planarity in the stage list.
+std::string withoutPlanarity(const std::string& settings) {
+  std::istringstream in(settings);
+  std::string line, out;
+  bool in_planarity = false;
+  while (std::getline(in, line)) {
+    if (line.front() == '[') in_planarity = line == "[stage.planarity]";
+    if (in_planarity) continue;
+    const std::string suffix = ", planarity";
+    if (line.rfind("stages", 0) == 0 && line.ends_with(suffix)) line.erase(line.size() - suffix.size());
+    out += line + "\n";
+  }
+  return out;
+}
+
 // default.ini is the outcome of scripts/sweep_presets.sh, so it must be one of the candidates it
-// measured, setting for setting (the comments above it record the measurement).
+// measured, setting for setting; RELLIS-3D's adds the planarity stage that a second rule chose (the
+// comments above each record the measurements).
 TEST(ShippedConfigs, DefaultIsOneOfTheMeasuredCandidates) {
   for (const char* ontology : {"semantickitti", "rellis3d"}) {
     const fs::path dir = fs::path(SWICP_SOURCE_DIR) / "configs" / ontology;
     SCOPED_TRACE(ontology);
-    const std::string chosen = settingsOf(dir / "default.ini");
+    const std::string settings = settingsOf(dir / "default.ini");
+    const bool with_planarity = settings.find("[stage.planarity]") != std::string::npos;
+    EXPECT_EQ(with_planarity, std::string(ontology) == "rellis3d");
+    const std::string chosen = withoutPlanarity(settings);
     int matches = 0;
     for (const char* candidate : {"uniform", "hard_filter", "preset_a", "preset_b", "preset_c"})
       matches += settingsOf(dir / (std::string(candidate) + ".ini")) == chosen ? 1 : 0;

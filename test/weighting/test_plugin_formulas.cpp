@@ -46,6 +46,30 @@ TEST(StabilityPlugin, SoftRampRisesLinearlyToOneAtK) {
   EXPECT_FLOAT_EQ(w[3], 1.0F);
 }
 
+Correspondence withPlanarity(float planarity) {
+  Correspondence c;
+  c.planarity = planarity;
+  return c;
+}
+
+TEST(PlanarityPlugin, WeightRisesFromTheFloorWithPlanarity) {
+  DirectPolicy policy("planarity", {{"power", "2"}, {"floor", "0.1"}});
+  const auto w = policy.compute(BatchData(
+      {withPlanarity(0.0F), withPlanarity(0.5F), withPlanarity(1.0F), withPlanarity(-0.2F), withPlanarity(1.3F)}));
+  EXPECT_FLOAT_EQ(w[0], 0.1F);
+  EXPECT_FLOAT_EQ(w[1], 0.1F + 0.9F * 0.25F);
+  EXPECT_FLOAT_EQ(w[2], 1.0F);
+  EXPECT_FLOAT_EQ(w[3], 0.1F);  // out of range: clamped to [0, 1]
+  EXPECT_FLOAT_EQ(w[4], 1.0F);
+}
+
+TEST(PlanarityPlugin, NeutralWhenTheHostHasNoPlanarity) {
+  DirectPolicy policy("planarity", {});
+  BatchData batch({withPlanarity(0.0F), withPlanarity(0.3F)});
+  batch.dropPlanarity();
+  EXPECT_EQ(policy.compute(batch), (std::vector<float>{1.0F, 1.0F}));
+}
+
 TEST(RobustKernelPlugin, KernelsMatchTheirFormulas) {
   const BatchData batch({withResidual(0.05F), withResidual(-0.2F), withResidual(0.1F)});
   const float u_small = 0.5F * 0.5F;  // (0.05 / 0.1)^2

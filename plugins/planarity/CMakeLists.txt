@@ -1,0 +1,2 @@
+include(SwicpPlugin)
+swicp_add_weight_plugin(planarity SOURCES planarity.cpp)

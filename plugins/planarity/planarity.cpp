@@ -4,8 +4,8 @@
 // Point-to-plane ICP reads each residual along the map normal; in grass, a bush or a tree crown that
 // normal is the noise of a few scattered returns, and its residual says little about the pose. Unlike a
 // class weight it needs no labels and separates a mown trail (planar) from the meadow beside it, which
-// carry the same class. Why RELLIS-3D's default uses it and SemanticKITTI's does not: docs/results.md
-// ("Planarity weights").
+// carry the same class. The defaults (4, 0.05) are what RELLIS-3D's default.ini chose by its rule;
+// why that file uses the stage and SemanticKITTI's does not: docs/results.md ("Planarity weights").
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,7 +18,7 @@ namespace {
 class Planarity {
  public:
   static constexpr std::array<swicp_param_doc, 2> kParams = {{
-      {"power", "2", "(0, 10]", "sharpness: higher values suppress non-planar map points more"},
+      {"power", "4", "(0, 10]", "sharpness: higher values suppress non-planar map points more"},
       {"floor", "0.05", "[0, 1]", "weight of a correspondence whose map point has planarity 0"},
   }};
 
@@ -35,7 +35,8 @@ class Planarity {
       return;
     }
     for (std::size_t i = 0; i < batch.count; ++i) {
-      const double p = std::clamp(static_cast<double>(planarity[i]), 0.0, 1.0);
+      // NaN (never written by this host, but the field is the host's) counts as no plane: the floor.
+      const double p = planarity[i] >= 0.0F ? std::min(static_cast<double>(planarity[i]), 1.0) : 0.0;
       weights[i] = static_cast<float>(floor_ + (1.0 - floor_) * std::pow(p, power_));
     }
   }

@@ -242,7 +242,8 @@ TEST(RealPlatforms, KittiScansForwardStridedAndReversedStayInThePeersBand) {
 // The labelled RELLIS-3D frame against itself, seen from 20 random offsets up to 1 m / 30 deg: the
 // pipeline (prediction: standing still) must recover every offset. The answer is exact, so this bounds
 // the registration's own error and the recovery search's reach. Issue #9 asks < 1 cm / 0.1 deg for every
-// offset; measured: median 0.6 cm, 5 of 20 between 1.0 and 1.3 cm, rotation <= 0.03 deg. The test holds
+// offset; measured: median 0.7 cm, worst 1.46 cm (1.29 cm before RELLIS-3D's default gained the planarity
+// stage), rotation <= 0.03 deg. The test holds
 // the median to 1 cm and every trial to 1.5 cm / 0.1 deg (the gap, and what closes it at what cost, in
 // docs/results.md).
 TEST(RealPlatforms, RellisFrameRecoversRandomOffsetsOfItself) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "swicp/weighting/weight_error.hpp"
@@ -61,6 +62,8 @@ TEST(PlanarityPlugin, WeightRisesFromTheFloorWithPlanarity) {
   EXPECT_FLOAT_EQ(w[2], 1.0F);
   EXPECT_FLOAT_EQ(w[3], 0.1F);  // out of range: clamped to [0, 1]
   EXPECT_FLOAT_EQ(w[4], 1.0F);
+  const auto nan = policy.compute(BatchData({withPlanarity(std::numeric_limits<float>::quiet_NaN())}));
+  EXPECT_FLOAT_EQ(nan[0], 0.1F);  // no plane, not no weight
 }
 
 TEST(PlanarityPlugin, NeutralWhenTheHostHasNoPlanarity) {

@@ -67,16 +67,17 @@ double LayoutGround::pothole(double x, double y) const {
 }
 
 bool LayoutGround::applyZone(double x, double y, double b, bool detail, Surface& s) const {
+  const double shoulder = flatZoneShoulder(x, y, b);  // inside a flat zone its level replaces it
   for (const auto& z : zones_) {
     if ((Eigen::Vector2d(x, y) - z.center).squaredNorm() > z.radius * z.radius) continue;
     const double rough = detail ? z.roughness * (2.0 * hash01(x, y, 0x21) - 1.0) : 0.0;
-    s.height = z.flat ? z.level : b + rough + flatZoneShoulder(x, y, b);
+    s.height = z.flat ? z.level : b + rough + shoulder;
     s.grass = 0.0;
     s.label = z.label;
     s.reflectivity = z.reflectivity;
     return true;
   }
-  s.height += flatZoneShoulder(x, y, b);
+  s.height += shoulder;
   return false;
 }
 

@@ -174,6 +174,12 @@ TEST(VoxelMapSearch, CachedBatchEqualsThePlainOneThroughMovesAndMapChanges) {
   }
   expectCachedEqualsPlain(map, queries, 0.2F, cache, "a smaller distance");
   expectCachedEqualsPlain(map, queries, 0.6F, cache, "a larger distance");
+  // Beyond a voxel the slack stops growing with the distance (at a fifth of a voxel): moves within
+  // it are served from the cache, larger ones gather anew; either way the answers are the plain ones.
+  for (int step = 0; step < 4; ++step) {
+    queries = moved(queries, step < 2 ? 0.01F : 0.3F, 40 + static_cast<std::uint32_t>(step));
+    expectCachedEqualsPlain(map, queries, 1.8F, cache, "moved, at 1.8 voxels");
+  }
   expectCachedEqualsPlain(map, queries, 5.0F, cache, "a distance too large to cache");
   // Points added right at some queries: the cache gathered before must not hide them.
   test::Scan at_queries;

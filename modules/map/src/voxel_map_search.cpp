@@ -25,10 +25,15 @@ namespace {
 // One process-wide counter, so that no two map states, of one map or of two, share a revision.
 std::atomic<std::uint64_t> g_last_revision{0};
 
-// The query cache keeps, per query, the map points a move of up to kGatherSlack x max_dist could make
-// its nearest: ICP's later iterations move a scan by millimetres to centimetres; the first iteration
-// after a poor prediction may move it more, and then the second gathers anew.
+// The query cache keeps, per query, the map points a move of up to the slack could make its nearest:
+// ICP's later iterations move a scan by millimetres to centimetres; the first iteration after a poor
+// prediction may move it more, and then the second gathers anew. The slack is a quarter of the
+// correspondence distance, but at most a fifth of a voxel: what a query gathers grows with the cube
+// of the slack, while the moves it must cover do not grow with the distance (a wide distance is a
+// cautious one, set by the motion seen, not by how far ICP moves a scan between iterations).
 constexpr float kGatherSlack = 0.25F;
+constexpr float kMaxSlackVoxels = 0.2F;
+constexpr float kMaxCachedVoxels = 3.0F;
 constexpr std::size_t kMissShare = 4;   // gather anew when more than 1 / kMissShare of the queries are not covered
 constexpr float kRadiusMargin = 1e-4F;  // covers the float rounding of the gathering test
 
@@ -50,6 +55,21 @@ inline void keepNearer(float d, int index, float& best_sq, int& best) {
 }
 
 }  // namespace
+
+namespace {
+
+float sq(float v) { return v * v; }
+
+/// How far around a query the cache gathers, given the distance to its nearest map point (infinity: none).
+float reachFrom(float nearest, float max_dist, float slack) {
+  return std::min(nearest + 2.0F * slack, max_dist + slack);
+}
+
+}  // namespace
+
+float VoxelMap::gatherSlack(float max_dist) const {
+  return std::min(kGatherSlack * max_dist, kMaxSlackVoxels * static_cast<float>(config_.voxel_size));
+}
 
 void VoxelMap::bumpRevision() { revision_ = g_last_revision.fetch_add(1) + 1; }
 
@@ -94,7 +114,7 @@ void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::si
   cache.reach.assign(count, 0.0F);
   cache.begin.assign(count + 1, 0);
   cache.entries.clear();
-  const float slack = kGatherSlack * max_dist;
+  const float slack = gatherSlack(max_dist);
   for (std::size_t i = 0; i < count; ++i) {
     cache.begin[i] = static_cast<std::uint32_t>(cache.entries.size());
     prefetchAhead(i, count, [queries](std::size_t j) { return queries[j]; });
@@ -104,27 +124,46 @@ void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::si
       cache.centres[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       continue;
     }
-    // The answer itself, from the same call nearest() makes: the gathering call needs no second scan.
-    indices[i] = nearestWithin(q, max_dist * max_dist, &sq_dists[i]);
-    if (indices[i] >= 0) cache.nearest[i] = std::sqrt(sq_dists[i]);
-    cache.reach[i] = std::min(cache.nearest[i] + 2.0F * slack, max_dist + slack);
-    const float reach_sq = cache.reach[i] * cache.reach[i];
-    // The voxels this walk visits were mostly just fetched by the nearest search.
+    // One walk finds the answer and gathers: it keeps every point within the reach the nearest so far
+    // allows (which only shrinks), so it visits what nearest() would and the few voxels the slack adds.
+    const float max_sq = max_dist * max_dist;
+    float best_sq = max_sq;  // as nearestWithin() sets it, so that the answers agree bit for bit
+    int best = -1;
+    float reach_sq = sq(max_dist + slack);
     detail::forVoxelsNear(voxels_, static_cast<float>(config_.voxel_size), inverse_voxel_size_, q, &reach_sq,
                           [&](const Voxel& voxel, float /*gap_sq*/) {
-                            for (const Entry& e : voxel.entries)
-                              if (squaredDistance(e, q) <= reach_sq) cache.entries.push_back(e);
+                            for (const Entry& e : voxel.entries) {
+                              const float d = squaredDistance(e, q);
+                              if (d > reach_sq) continue;
+                              cache.entries.push_back(e);
+                              keepNearer(d, static_cast<int>(e.index), best_sq, best);
+                            }
+                            if (best >= 0) reach_sq = sq(reachFrom(std::sqrt(best_sq), max_dist, slack));
                           });
+    indices[i] = best;
+    if (best >= 0) {
+      sq_dists[i] = best_sq;
+      cache.nearest[i] = std::sqrt(best_sq);
+    }
+    cache.reach[i] = reachFrom(cache.nearest[i], max_dist, slack);
+    // Points gathered while the reach was wider than it ended are dropped: the list is what a walk
+    // with the final reach would have kept, in the same order.
+    const float final_sq = sq(cache.reach[i]);
+    const auto first = cache.entries.begin() + cache.begin[i];
+    cache.entries.erase(
+        std::remove_if(first, cache.entries.end(), [&](const Entry& e) { return squaredDistance(e, q) > final_sq; }),
+        cache.entries.end());
   }
   cache.begin[count] = static_cast<std::uint32_t>(cache.entries.size());
 }
 
 void VoxelMap::nearestBatch(const Eigen::Vector3f* queries, std::size_t count, float max_dist, int* indices,
                             float* sq_dists, QueryCache& cache) const {
-  // Larger distances (the first frames, the recovery search's coarse stage) would gather too many
-  // points per query to pay off, and are rare; at tiny ones the float margin of covered() would not hold.
-  const bool cacheable = std::isfinite(max_dist) && max_dist >= 1e-3F * static_cast<float>(config_.voxel_size) &&
-                         max_dist * (1.0F + kGatherSlack) <= static_cast<float>(config_.voxel_size) && !voxels_.empty();
+  // Distances beyond a few voxels (the recovery search's coarse stage) would walk and gather too many
+  // voxels per query to pay off, and are rare; at tiny ones the float margin of covered() would not hold.
+  const auto voxel = static_cast<float>(config_.voxel_size);
+  const bool cacheable =
+      std::isfinite(max_dist) && max_dist >= 1e-3F * voxel && max_dist <= kMaxCachedVoxels * voxel && !voxels_.empty();
   if (!cacheable) return nearestBatch(queries, count, max_dist, indices, sq_dists);
   if (!serves(cache, queries, count, max_dist)) return gather(cache, queries, count, max_dist, indices, sq_dists);
   for (std::size_t i = 0; i < count; ++i) {

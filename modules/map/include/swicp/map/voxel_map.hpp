@@ -206,6 +206,8 @@ class VoxelMap {
               float* sq_dists) const;
   /// Every map point that could be q's nearest within max_dist was gathered around query i's centre.
   static bool covered(const QueryCache& cache, std::size_t i, const Eigen::Vector3f& q, float max_dist);
+  /// The cache's slack for max_dist: how far a query may move and still be answered from what it gathered.
+  [[nodiscard]] float gatherSlack(float max_dist) const;
   /// After a mutation: a new state (see revision()).
   void bumpRevision();
   /// The k nearest within radius, ascending by (distance, index).

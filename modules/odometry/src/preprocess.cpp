@@ -76,8 +76,10 @@ Cloud firstPerVoxel(const Cloud& scan, double voxel_size, Keep&& keep) {
   map::VoxelKey previous{};
   bool has_previous = false;
   for (const auto& p : scan) {
-    if (!isFinite(p) || !keep(p)) continue;
+    // A repeat is dropped whether or not `keep` accepts it, so that test can wait (a non-finite
+    // return is never in a voxel).
     if (has_previous && inVoxel(p, inv, previous)) continue;
+    if (!isFinite(p) || !keep(p)) continue;
     const map::VoxelKey key = keyOf(p, inv);
     if (has_previous && key == previous) continue;
     previous = key;

@@ -54,10 +54,6 @@ inline void keepNearer(float d, int index, float& best_sq, int& best) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 float sq(float v) { return v * v; }
 
 /// How far around a query the cache gathers, given the distance to its nearest map point (infinity: none).

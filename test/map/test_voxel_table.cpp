@@ -53,5 +53,26 @@ TEST(VoxelTable, FindAndEraseOnAnEmptyTable) {
   EXPECT_TRUE(table.begin() == table.end());
 }
 
+// Reserving keeps what the table holds and makes room: the reserved count goes in without a rehash
+// (the capacity stays), and a reserve below the size changes nothing.
+TEST(VoxelTable, ReserveKeepsTheKeysAndMakesRoom) {
+  VoxelTable<int> table;
+  for (int i = 0; i < 40; ++i) table[{i, -i, 2 * i}] = i;
+  table.reserve(1000);
+  const std::size_t reserved = table.capacity();
+  EXPECT_GE(reserved, 2000U);
+  for (int i = 0; i < 40; ++i) {
+    const int* found = table.find({i, -i, 2 * i});
+    ASSERT_NE(found, nullptr);
+    EXPECT_EQ(*found, i);
+  }
+  for (int i = 40; i < 1000; ++i) table[{i, -i, 2 * i}] = i;
+  EXPECT_EQ(table.size(), 1000U);
+  EXPECT_EQ(table.capacity(), reserved);
+  table.reserve(10);
+  EXPECT_EQ(table.capacity(), reserved);
+  EXPECT_EQ(*table.find({999, -999, 1998}), 999);
+}
+
 }  // namespace
 }  // namespace swicp::map

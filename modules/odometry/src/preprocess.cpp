@@ -70,6 +70,7 @@ Cloud firstPerVoxel(const Cloud& scan, double voxel_size, Keep&& keep) {
   Cloud out = withHeaderOf(scan);
   out.reserve(scan.size() / 8 + 1);
   map::VoxelTable<std::uint8_t> occupied;
+  occupied.reserve(scan.size() / 16);  // a guess at what is kept, to skip the first rehashes
   const double inv = 1.0 / voxel_size;
   // A scan's neighbouring returns mostly share a voxel: one in the voxel of the previous accepted point
   // is known to be a repeat without a hash lookup, and mostly without computing its key.

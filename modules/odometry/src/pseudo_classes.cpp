@@ -81,6 +81,7 @@ struct CellIndex {
 template <typename KeyOf>
 CellIndex indexCells(const Cloud& points, KeyOf&& key_of) {
   CellIndex cells;
+  cells.number.reserve(points.size());  // at most one cell per point: no rehash on the way
   cells.of_point.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const map::VoxelKey key = key_of(points[i]);
@@ -93,6 +94,61 @@ CellIndex indexCells(const Cloud& points, KeyOf&& key_of) {
     cells.of_point[i] = number;
   }
   return cells;
+}
+
+/// The occupied cells of each column (cells sharing x and y), ascending in z: a cell's 3 x 3 x 3 block
+/// is then 9 column look-ups instead of 27 cell look-ups, most of which found nothing.
+struct Columns {
+  map::VoxelTable<std::uint32_t> number;  // (x, y, 0) -> its column
+  std::vector<std::uint32_t> begin;       // column c's cells: cells[begin[c], begin[c + 1])
+  std::vector<std::uint32_t> cells;       // cell numbers
+};
+
+Columns columnsOf(const CellIndex& index) {
+  Columns out;
+  std::vector<std::uint32_t> column_of(index.keys.size());
+  std::vector<std::uint32_t> counts;
+  for (std::size_t c = 0; c < index.keys.size(); ++c) {
+    const std::size_t before = out.number.size();
+    std::uint32_t& number = out.number[{index.keys[c].x, index.keys[c].y, 0}];
+    if (out.number.size() != before) {
+      number = static_cast<std::uint32_t>(counts.size());
+      counts.push_back(0);
+    }
+    column_of[c] = number;
+    ++counts[number];
+  }
+  out.begin.assign(counts.size() + 1, 0);
+  for (std::size_t k = 0; k < counts.size(); ++k) out.begin[k + 1] = out.begin[k] + counts[k];
+  out.cells.resize(index.keys.size());
+  std::vector<std::uint32_t> next(out.begin.begin(), out.begin.end() - 1);
+  for (std::size_t c = 0; c < index.keys.size(); ++c) out.cells[next[column_of[c]]++] = static_cast<std::uint32_t>(c);
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    std::sort(out.cells.begin() + out.begin[k], out.cells.begin() + out.begin[k + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return index.keys[a].z < index.keys[b].z; });
+  }
+  return out;
+}
+
+/// Cell c's 3 x 3 x 3 block merged in the order (dx, dy, dz) each ascending, so that the sums are
+/// formed in one fixed order.
+Moments blockAround(std::size_t c, const CellIndex& index, const Columns& columns,
+                    const std::vector<Moments>& moments) {
+  Moments block;
+  const map::VoxelKey& k = index.keys[c];
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::uint32_t* column = columns.number.find({k.x + dx, k.y + dy, 0});
+      if (column == nullptr) continue;
+      for (std::uint32_t j = columns.begin[*column]; j < columns.begin[*column + 1]; ++j) {
+        const std::uint32_t n = columns.cells[j];
+        const std::int32_t z = index.keys[n].z;
+        if (z > k.z + 1) break;
+        if (z >= k.z - 1) block.merge(moments[n]);
+      }
+    }
+  }
+  return block;
 }
 
 /// Height of the local ground under every point.
@@ -211,20 +267,9 @@ std::vector<LocalGeometry> PseudoClassifier::describe(const Cloud& points, doubl
   std::vector<Moments> moments(cells.keys.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     moments[cells.of_point[i]].add(points[i].getVector3fMap().cast<double>());
+  const Columns columns = columnsOf(cells);
   std::vector<LocalGeometry> shapes(moments.size());
-  for (std::size_t c = 0; c < moments.size(); ++c) {
-    Moments block;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const map::VoxelKey& k = cells.keys[c];
-          const std::uint32_t* n = cells.number.find({k.x + dx, k.y + dy, k.z + dz});
-          if (n != nullptr) block.merge(moments[*n]);
-        }
-      }
-    }
-    shapes[c] = shapeOf(block);
-  }
+  for (std::size_t c = 0; c < moments.size(); ++c) shapes[c] = shapeOf(blockAround(c, cells, columns, moments));
   const std::vector<double> heights = groundHeights(points, std::clamp(kGroundCellInSpacings * spacing, 1.0, 4.0));
   for (std::size_t i = 0; i < points.size(); ++i) {
     out[i] = shapes[cells.of_point[i]];

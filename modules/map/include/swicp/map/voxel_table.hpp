@@ -99,6 +99,13 @@ class VoxelTable {
     return slots_[s].item.second;
   }
 
+  /// Makes room for `count` keys, so that inserting that many rehashes no more.
+  void reserve(std::size_t count) {
+    std::size_t capacity = slots_.empty() ? 64 : slots_.size();
+    while (capacity < 2 * count) capacity *= 2;
+    if (capacity > slots_.size()) rehash(capacity);
+  }
+
   /// Removes key if present (iterators and references are invalidated).
   void erase(const VoxelKey& key) {
     if (slots_.empty()) return;

@@ -121,8 +121,8 @@ struct StepErrors {
   double max = 0.0;
 };
 
-StepErrors driveSkewed(const swicp::sim::Simulator& sim, bool with_times,
-                       const swicp::odometry::OdometryConfig& config) {
+std::vector<Eigen::Isometry3d> driveSkewed(const swicp::sim::Simulator& sim, bool with_times,
+                                           const swicp::odometry::OdometryConfig& config) {
   swicp::odometry::OdometryPipeline pipeline(config, std::nullopt);
   pipeline.setInitialPose(sim.lidarPose(0));
   std::vector<Eigen::Isometry3d> poses;
@@ -135,6 +135,31 @@ StepErrors driveSkewed(const swicp::sim::Simulator& sim, bool with_times,
       for (auto& p : returns) p.time = 0.0F;
     poses.push_back(pipeline.process(returns, k).pose);
   }
+  return poses;
+}
+
+/// Half of a rigid motion: the rotation by half its angle, and the translation t_h with t_h + R_h t_h = t.
+Eigen::Isometry3d halfOf(const Eigen::Isometry3d& motion) {
+  Eigen::AngleAxisd rotation(motion.rotation());
+  rotation.angle() *= 0.5;
+  Eigen::Isometry3d half = Eigen::Isometry3d::Identity();
+  half.linear() = rotation.toRotationMatrix();
+  half.translation() = (Eigen::Matrix3d::Identity() + half.linear()).inverse() * motion.translation();
+  return half;
+}
+
+/// Each pose moved half a step back along the motion that led to it. A de-skewed scan is registered at
+/// mid-sweep and reported at the sweep's start by moving back along the velocity estimate, which makes
+/// the reported frame-to-frame motion about the mean of two registered ones: a smoothing that lowers
+/// the frame error by itself. Applied to a run that does not de-skew, it makes the two comparable.
+std::vector<Eigen::Isometry3d> reportedHalfAStepBack(const std::vector<Eigen::Isometry3d>& poses) {
+  std::vector<Eigen::Isometry3d> out = poses;
+  for (std::size_t k = 1; k < poses.size(); ++k)
+    out[k] = poses[k] * halfOf(poses[k - 1].inverse() * poses[k]).inverse();
+  return out;
+}
+
+StepErrors stepErrors(const swicp::sim::Simulator& sim, const std::vector<Eigen::Isometry3d>& poses) {
   std::vector<double> errors;
   for (std::size_t k = 1; k < poses.size(); ++k) {
     const Eigen::Isometry3d truth = sim.lidarPose(k - 1).inverse() * sim.lidarPose(k);
@@ -161,10 +186,16 @@ TEST(Deskew, HalvesTheFrameErrorOfASkewedDriveWithoutStartupJump) {
   o.skew = true;
   const swicp::sim::Simulator sim(o);
   const swicp::odometry::OdometryConfig config;
-  const StepErrors deskewed = driveSkewed(sim, true, config);
-  const StepErrors distorted = driveSkewed(sim, false, config);
+  const StepErrors deskewed = stepErrors(sim, driveSkewed(sim, true, config));
+  const std::vector<Eigen::Isometry3d> distorted_poses = driveSkewed(sim, false, config);
+  const StepErrors distorted = stepErrors(sim, distorted_poses);
   EXPECT_LT(deskewed.median, 0.8 * distorted.median)
       << "de-skewed " << deskewed.median << " m, distorted " << distorted.median << " m";
+  // Part of that gain is how a de-skewed pose is reported (see reportedHalfAStepBack); reported alike,
+  // the distorted run must still be worse by more than the few per cent that seeds move medians.
+  const StepErrors distorted_alike = stepErrors(sim, reportedHalfAStepBack(distorted_poses));
+  EXPECT_LT(deskewed.median, 0.9 * distorted_alike.median)
+      << "de-skewed " << deskewed.median << " m, distorted and reported alike " << distorted_alike.median << " m";
   // A startup jump is half a sweep's motion (0.45 m); the oscillation reached 0.15 m by frame 25.
   EXPECT_LT(deskewed.max, 0.1) << "largest frame error " << deskewed.max << " m";
 }

@@ -11,6 +11,7 @@
 #include "../shared_data.hpp"
 #include "swicp/io/scan_io.hpp"
 #include "swicp/odometry/azimuth_times.hpp"
+#include "swicp/odometry/motion.hpp"
 #include "swicp/odometry/pipeline.hpp"
 #include "swicp/sim/simulator.hpp"
 
@@ -138,24 +139,15 @@ std::vector<Eigen::Isometry3d> driveSkewed(const swicp::sim::Simulator& sim, boo
   return poses;
 }
 
-/// Half of a rigid motion: the rotation by half its angle, and the translation t_h with t_h + R_h t_h = t.
-Eigen::Isometry3d halfOf(const Eigen::Isometry3d& motion) {
-  Eigen::AngleAxisd rotation(motion.rotation());
-  rotation.angle() *= 0.5;
-  Eigen::Isometry3d half = Eigen::Isometry3d::Identity();
-  half.linear() = rotation.toRotationMatrix();
-  half.translation() = (Eigen::Matrix3d::Identity() + half.linear()).inverse() * motion.translation();
-  return half;
-}
-
-/// Each pose moved half a step back along the motion that led to it. A de-skewed scan is registered at
-/// mid-sweep and reported at the sweep's start by moving back along the velocity estimate, which makes
-/// the reported frame-to-frame motion about the mean of two registered ones: a smoothing that lowers
-/// the frame error by itself. Applied to a run that does not de-skew, it makes the two comparable.
+/// Each pose moved half a step back along the motion that led to it, as the pipeline reports a de-skewed
+/// scan: registered at mid-sweep, then moved back along the velocity, which the frame's own registration
+/// has just updated. The reported pose is then about half-way between two registered ones, and the
+/// reported motion the mean of two: a smoothing that lowers the frame error by itself. Applied to a run
+/// that does not de-skew, it makes the two comparable.
 std::vector<Eigen::Isometry3d> reportedHalfAStepBack(const std::vector<Eigen::Isometry3d>& poses) {
   std::vector<Eigen::Isometry3d> out = poses;
   for (std::size_t k = 1; k < poses.size(); ++k)
-    out[k] = poses[k] * halfOf(poses[k - 1].inverse() * poses[k]).inverse();
+    out[k] = poses[k] * swicp::odometry::scaledMotion(poses[k - 1].inverse() * poses[k], -0.5);
   return out;
 }
 

@@ -115,9 +115,11 @@ void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::si
     cache.begin[i] = static_cast<std::uint32_t>(cache.entries.size());
     prefetchAhead(i, count, [queries](std::size_t j) { return queries[j]; });
     const Eigen::Vector3f& q = queries[i];
-    indices[i] = -1;  // a query the map cannot hold finds nothing within a voxel (nearest() agrees)
     if (!storable(q)) {
+      // Never served from the cache (no centre); answered as nearest() answers it, which near the
+      // storable range's edge may still find a map point.
       cache.centres[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      indices[i] = nearest(q, max_dist, &sq_dists[i]);
       continue;
     }
     // One walk finds the answer and gathers: it keeps every point within the reach the nearest so far
@@ -142,8 +144,8 @@ void VoxelMap::gather(QueryCache& cache, const Eigen::Vector3f* queries, std::si
       cache.nearest[i] = std::sqrt(best_sq);
     }
     cache.reach[i] = reachFrom(cache.nearest[i], max_dist, slack);
-    // Points gathered while the reach was wider than it ended are dropped: the list is what a walk
-    // with the final reach would have kept, in the same order.
+    // Points gathered while the reach was wider than it ended are dropped: the list holds what a walk
+    // with the final reach would have kept (the order may differ; answers do not depend on it).
     const float final_sq = sq(cache.reach[i]);
     const auto first = cache.entries.begin() + cache.begin[i];
     cache.entries.erase(

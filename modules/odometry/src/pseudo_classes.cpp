@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <numeric>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -106,27 +107,18 @@ struct Columns {
 
 Columns columnsOf(const CellIndex& index) {
   Columns out;
-  std::vector<std::uint32_t> column_of(index.keys.size());
-  std::vector<std::uint32_t> counts;
-  for (std::size_t c = 0; c < index.keys.size(); ++c) {
-    const std::size_t before = out.number.size();
-    std::uint32_t& number = out.number[{index.keys[c].x, index.keys[c].y, 0}];
-    if (out.number.size() != before) {
-      number = static_cast<std::uint32_t>(counts.size());
-      counts.push_back(0);
-    }
-    column_of[c] = number;
-    ++counts[number];
-  }
-  out.begin.assign(counts.size() + 1, 0);
-  for (std::size_t k = 0; k < counts.size(); ++k) out.begin[k + 1] = out.begin[k] + counts[k];
+  // Sorted by (x, y, z), the cells of a column are one run, ascending in z.
   out.cells.resize(index.keys.size());
-  std::vector<std::uint32_t> next(out.begin.begin(), out.begin.end() - 1);
-  for (std::size_t c = 0; c < index.keys.size(); ++c) out.cells[next[column_of[c]]++] = static_cast<std::uint32_t>(c);
-  for (std::size_t k = 0; k < counts.size(); ++k) {
-    std::sort(out.cells.begin() + out.begin[k], out.cells.begin() + out.begin[k + 1],
-              [&](std::uint32_t a, std::uint32_t b) { return index.keys[a].z < index.keys[b].z; });
+  std::iota(out.cells.begin(), out.cells.end(), 0U);
+  std::sort(out.cells.begin(), out.cells.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return index.keys[a] < index.keys[b]; });
+  for (std::uint32_t j = 0; j < out.cells.size(); ++j) {
+    const map::VoxelKey& k = index.keys[out.cells[j]];
+    if (j > 0 && k.x == index.keys[out.cells[j - 1]].x && k.y == index.keys[out.cells[j - 1]].y) continue;
+    out.number[{k.x, k.y, 0}] = static_cast<std::uint32_t>(out.begin.size());
+    out.begin.push_back(j);
   }
+  out.begin.push_back(static_cast<std::uint32_t>(out.cells.size()));
   return out;
 }
 
